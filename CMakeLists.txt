@@ -1,0 +1,53 @@
+# musculus — multi-scale skeletal muscle simulator. One library target per scale (see STYLE.md).
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Debug or Release" FORCE)
+endif()
+deal_ii_initialize_cached_variables()
+
+project(musculus VERSION 0.1.0 LANGUAGES CXX C)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(MUSCULUS_NATIVE "Build the hot kernels (cell, fiber) for this machine's SIMD width (-march=native)" ON)
+option(MUSCULUS_BUILD_TESTS "Build the test suite" ON)
+option(MUSCULUS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+find_package(SUNDIALS QUIET)
+find_package(LibXml2 REQUIRED)
+find_package(CLI11 QUIET)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(OpenMP REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Python3 COMPONENTS Interpreter)
+
+# Where the shared reference data lives (SPEC.md section 12); tests read it from there, never copy it.
+get_filename_component(MUSCULUS_SHARED_DATA_DEFAULT "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
+set(MUSCULUS_SHARED_DATA "${MUSCULUS_SHARED_DATA_DEFAULT}" CACHE PATH "Path to shared/data")
+
+# musculus_setup_target(<target> [SIMD]): warnings, deal.II flags and libraries; SIMD adds -march=native.
+function(musculus_setup_target target)
+  cmake_parse_arguments(ARG "SIMD" "" "" ${ARGN})
+  deal_ii_setup_target(${target})
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  if(ARG_SIMD AND MUSCULUS_NATIVE)
+    target_compile_options(${target} PRIVATE -march=native)
+  endif()
+endfunction()
+
+add_subdirectory(src)
+
+if(MUSCULUS_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(MUSCULUS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

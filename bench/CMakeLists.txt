@@ -1,0 +1,15 @@
+# Google Benchmark programs (Release build); bench/run.sh runs them all and prints the ratios.
+find_package(benchmark REQUIRED)
+
+# musculus_add_benchmark(<name> SOURCES ... LIBS ... [SIMD])
+function(musculus_add_benchmark name)
+  cmake_parse_arguments(ARG "SIMD" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_SIMD)
+    musculus_setup_target(${name} SIMD)
+  else()
+    musculus_setup_target(${name})
+  endif()
+  target_link_libraries(${name} ${ARG_LIBS} benchmark::benchmark)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()

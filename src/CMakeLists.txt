@@ -1,0 +1,4 @@
+# One library target per scale (STYLE.md); the program links them all.
+add_subdirectory(io)
+add_subdirectory(cell)
+add_subdirectory(app)

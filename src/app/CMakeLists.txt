@@ -1,0 +1,17 @@
+# The subcommands, one file each, as a library so that tests can call them in-process.
+add_library(musculus_app STATIC
+  all_parameters.cc
+  parameter_file_options.cc
+  print_parameters.cc
+)
+add_library(musculus::app ALIAS musculus_app)
+musculus_setup_target(musculus_app)
+target_link_libraries(musculus_app musculus::io musculus::cell nlohmann_json::nlohmann_json)
+if(TARGET CLI11::CLI11)
+  target_link_libraries(musculus_app CLI11::CLI11)
+endif()
+
+add_executable(musculus main.cc)
+musculus_setup_target(musculus)
+target_link_libraries(musculus musculus::app)
+set_target_properties(musculus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -1,0 +1,61 @@
+#include "app/all_parameters.h"
+
+#include "io/input_error.h"
+#include "io/parameter_file.h"
+
+namespace musculus
+{
+  void GeneralParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("General");
+    prm.declare_entry("Random seed",
+                      "1",
+                      dealii::Patterns::Integer(0),
+                      "Seed of the one random generator behind every random choice (MU territories, "
+                      "firing-time variability); the same seed and inputs give the same outputs. "
+                      "SPEC.md section 3.");
+    prm.declare_entry("Threads",
+                      "0",
+                      dealii::Patterns::Integer(0, 1024),
+                      "Number of threads for the fibre computations; 0 uses every core. Results do not "
+                      "depend on it.");
+    prm.leave_subsection();
+  }
+
+  void GeneralParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("General");
+    random_seed = prm.get_integer("Random seed");
+    n_threads   = prm.get_integer("Threads");
+    prm.leave_subsection();
+  }
+
+  void AllParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    GeneralParameters::declare_parameters(prm);
+  }
+
+  void AllParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    general.parse_parameters(prm);
+  }
+
+  AllParameters AllParameters::read(const std::string &filename, const std::vector<std::string> &overrides)
+  {
+    dealii::ParameterHandler prm;
+    declare_parameters(prm);
+    io::read_parameters(prm, filename, overrides);
+    AllParameters parameters;
+    try
+      {
+        parameters.parse_parameters(prm);
+      }
+    catch (const dealii::ExceptionBase &e)
+      {
+        std::ostringstream out;
+        e.print_info(out);
+        throw InputError("in parameter file '" + filename + "': " + out.str());
+      }
+    return parameters;
+  }
+} // namespace musculus

@@ -1,0 +1,59 @@
+/**
+ * musculus: multi-scale skeletal muscle simulation, from the motor neuron to the tendon force.
+ * The program is a set of subcommands (src/app/, one file each); see `musculus --help`.
+ */
+#include "app/commands.h"
+#include "io/input_error.h"
+
+#include <deal.II/base/exceptions.h>
+#include <deal.II/base/mpi.h>
+
+#include <iostream>
+
+int main(int argc, char **argv)
+{
+  dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+  dealii::deal_II_exceptions::disable_abort_on_exception();
+
+  CLI::App program{"musculus: multi-scale skeletal muscle simulation, from the motor neuron to the "
+                   "tendon force (SPEC.md).",
+                   "musculus"};
+  program.require_subcommand(1, 1);
+  program.set_help_all_flag("--help-all", "Print the help of every subcommand");
+
+  musculus::app::add_print_parameters_command(program);
+
+
+  const std::string command = argc > 1 ? std::string(argv[1]) : std::string();
+  try
+    {
+      program.parse(argc, argv);
+    }
+  catch (const CLI::ParseError &e)
+    {
+      return program.exit(e);
+    }
+  catch (const musculus::InputError &e)
+    {
+      std::cerr << "musculus " << command << ": error: " << e.what() << std::endl;
+      return 1;
+    }
+  catch (const musculus::SolverError &e)
+    {
+      std::cerr << "musculus " << command << ": solver failed: " << e.what() << std::endl;
+      return 1;
+    }
+  catch (const dealii::ExceptionBase &e)
+    {
+      std::cerr << "musculus " << command << ": error: ";
+      e.print_info(std::cerr);
+      std::cerr << std::endl;
+      return 1;
+    }
+  catch (const std::exception &e)
+    {
+      std::cerr << "musculus " << command << ": internal error: " << e.what() << std::endl;
+      return 2;
+    }
+  return 0;
+}

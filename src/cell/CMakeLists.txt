@@ -1,0 +1,6 @@
+add_library(musculus_cell STATIC
+  cell_model.cc
+)
+add_library(musculus::cell ALIAS musculus_cell)
+musculus_setup_target(musculus_cell SIMD)
+target_link_libraries(musculus_cell musculus::io)

@@ -1,0 +1,19 @@
+#include "cell/cell_model.h"
+
+#include "io/input_error.h"
+
+namespace musculus::cell
+{
+  unsigned int CellModel::state_index(const std::string &state_name) const
+  {
+    const auto &states = state_info();
+    for (unsigned int i = 0; i < states.size(); ++i)
+      if (states[i].name == state_name)
+        return i;
+    std::string names;
+    for (const auto &s : states)
+      names += (names.empty() ? "" : ", ") + s.name;
+    throw InputError("model '" + name() + "' has no state '" + state_name + "' (its states: " + names +
+                     ")");
+  }
+} // namespace musculus::cell

@@ -1,0 +1,95 @@
+#pragma once
+
+#include <xsimd/xsimd.hpp>
+
+#include <string>
+#include <vector>
+
+namespace musculus::cell
+{
+  /// A SIMD batch of doubles, one lane per fibre node; its width is that of the machine the cell and
+  /// fiber libraries are built for (both are built with the same flags, see musculus_setup_target).
+  using Batch = xsimd::batch<double>;
+
+  /// Name, unit and CellML component of a state variable or parameter, as in the CellML files.
+  struct VariableInfo
+  {
+    std::string name;
+    std::string unit;
+    std::string component;
+  };
+
+  /// The model's own stimulus current (I_HH in Shorten 2007): single-cell checks only (SPEC.md section 4).
+  enum class OwnStimulus
+  {
+    none,     ///< disabled, as inside a fibre
+    single,   ///< one pulse at t = 0 (the first pulse of the published protocol)
+    periodic  ///< the published protocol
+  };
+
+  /**
+   * A cell model: a system of ODEs dy/dt = f(t, y; p) for one membrane patch, plus an applied current.
+   *
+   * Conventions: the model keeps its own units (CellML units: ms, mV, uA/cm^2, uF/cm^2, uM); @p i_app is
+   * an applied current density in uA/cm^2, depolarizing when positive, entering the membrane-potential
+   * equation as + i_app / C_m. Units are converted at the cable's interface, in one place.
+   *
+   * The right-hand side exists for one cell (double) and for a SIMD batch of cells in structure-of-arrays
+   * layout (y[s] holds state s of Batch::size cells); both come from one kernel written over a scalar
+   * type. For Rush–Larsen-type integrators, the batched version can also return, for every state, the
+   * coefficient a_s = d f_s / d y_s of the states listed in rush_larsen_states() (gating variables,
+   * f_s = a_s y_s + b_s with a_s independent of y_s); it is zero for the others.
+   */
+  class CellModel
+  {
+  public:
+    virtual ~CellModel() = default;
+
+    /// Short name, e.g. "shorten-fast".
+    virtual std::string name() const = 0;
+
+    virtual const std::vector<VariableInfo> &state_info() const = 0;
+    unsigned int n_states() const { return static_cast<unsigned int>(state_info().size()); }
+    /// Index of a state by its CellML name; throws InputError listing the names if unknown.
+    unsigned int state_index(const std::string &name) const;
+    /// The published initial values (CellML initial_value).
+    virtual std::vector<double> initial_state() const = 0;
+
+    virtual const std::vector<VariableInfo> &parameter_info() const = 0;
+    /// Value of a parameter by its CellML name; throws InputError if unknown.
+    virtual double parameter(const std::string &name) const = 0;
+    /// Sets a parameter by its CellML name; throws InputError if unknown or not finite.
+    virtual void set_parameter(const std::string &name, double value) = 0;
+
+    /// Index of the transmembrane potential (vS for Shorten, V for Hodgkin–Huxley).
+    virtual unsigned int membrane_potential_index() const = 0;
+    /// Membrane capacitance in uF/cm^2 (the parameter the membrane-potential equation divides by).
+    virtual double membrane_capacitance() const = 0;
+    /// Whether the model has crossbridge states A_1 and A_2 (Shorten: yes; Hodgkin–Huxley: no).
+    virtual bool has_crossbridges() const { return false; }
+
+    /// The model's own stimulus (default: none).
+    virtual void set_own_stimulus(const OwnStimulus stimulus) { own_stimulus = stimulus; }
+    OwnStimulus  get_own_stimulus() const { return own_stimulus; }
+
+    /// f(t, y) for one cell, with applied current @p i_app (uA/cm^2).
+    virtual void rhs(double t, const double *y, double i_app, double *dydt) const = 0;
+
+    /// f(t, y) for a batch of cells (structure of arrays, y[s] = state s of every lane).
+    /// If @p a is not null, it receives the Rush–Larsen coefficients (see the class comment).
+    virtual void rhs_batch(double       t,
+                           const Batch *y,
+                           const Batch &i_app,
+                           Batch       *dydt,
+                           Batch       *a = nullptr) const = 0;
+
+    /// States integrated exponentially by Rush–Larsen schemes (gating variables); others explicitly.
+    virtual std::vector<bool> rush_larsen_states() const
+    {
+      return std::vector<bool>(n_states(), false);
+    }
+
+  protected:
+    OwnStimulus own_stimulus = OwnStimulus::none;
+  };
+} // namespace musculus::cell

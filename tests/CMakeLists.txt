@@ -1,0 +1,39 @@
+# Tests mirror src/ (STYLE.md). Every test carries a tier label (unit, verification, regression) and a
+# speed label (quick, long); `make test` runs everything but 'long', `make test-long` the long ones.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_library(musculus_test_support INTERFACE)
+target_include_directories(musculus_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(musculus_test_support INTERFACE
+  MUSCULUS_SHARED_DATA="${MUSCULUS_SHARED_DATA}"
+  MUSCULUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  MUSCULUS_PROGRAM="$<TARGET_FILE:musculus>")
+
+# musculus_add_test(<name> SOURCES ... LIBS ... LABELS ... [SIMD]): a GoogleTest executable whose tests
+# ctest discovers one by one, all with the given labels.
+function(musculus_add_test name)
+  cmake_parse_arguments(ARG "SIMD" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  if(ARG_SIMD)
+    musculus_setup_target(${name} SIMD)
+  else()
+    musculus_setup_target(${name})
+  endif()
+  target_link_libraries(${name} ${ARG_LIBS} musculus_test_support GTest::gtest GTest::gtest_main)
+  add_dependencies(${name} musculus)
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
+  gtest_discover_tests(${name}
+    WORKING_DIRECTORY ${CMAKE_BINARY_DIR}
+    DISCOVERY_TIMEOUT 120
+    PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  # gtest_discover_tests cannot pass a list of labels; set them on the discovered tests afterwards.
+  set(script ${CMAKE_CURRENT_BINARY_DIR}/${name}_labels.cmake)
+  file(WRITE ${script}
+    "foreach(t IN LISTS ${name}_TESTS)\n  set_tests_properties(\"\${t}\" PROPERTIES LABELS \"${ARG_LABELS}\")\nendforeach()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${script})
+endfunction()
+
+add_subdirectory(io)

@@ -1,0 +1,4 @@
+musculus_add_test(test_io
+  SOURCES csv_test.cc parameter_file_test.cc
+  LIBS musculus::app
+  LABELS unit quick)
