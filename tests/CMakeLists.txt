@@ -37,3 +37,4 @@ function(musculus_add_test name)
 endfunction()
 
 add_subdirectory(io)
+add_subdirectory(coupling)

@@ -1,0 +1,78 @@
+#include "coupling/homogenization.h"
+
+#include "io/input_error.h"
+
+#include <limits>
+
+namespace musculus::coupling
+{
+  Homogenization::Homogenization(const anatomy::FibreSet &fibres,
+                                 const std::vector<std::vector<dealii::Point<3>>> &gauss_points)
+      : element_count(gauss_points.size(), 0)
+  {
+    gauss_count.resize(gauss_points.size());
+    for (std::size_t e = 0; e < gauss_points.size(); ++e)
+      gauss_count[e].assign(gauss_points[e].size(), 0);
+
+    for (const auto &fibre : fibres.fibres)
+      {
+        offsets.push_back(point_element.size());
+        for (const auto &point : fibre.points)
+          {
+            if (point.element >= gauss_points.size() || gauss_points[point.element].empty())
+              throw InputError("homogenization: a fibre point lies in element " +
+                               std::to_string(point.element) +
+                               ", which has no Gauss points (the mesh has " +
+                               std::to_string(gauss_points.size()) + " elements)");
+            const auto &gp       = gauss_points[point.element];
+            unsigned int nearest = 0;
+            double best          = std::numeric_limits<double>::max();
+            for (unsigned int q = 0; q < gp.size(); ++q)
+              {
+                const double d2 = gp[q].distance_square(point.x);
+                // Strict comparison: ties go to the lowest Gauss point index, independent of
+                // anything else.
+                if (d2 < best)
+                  {
+                    best    = d2;
+                    nearest = q;
+                  }
+              }
+            point_element.push_back(point.element);
+            point_gauss.push_back(nearest);
+            ++element_count[point.element];
+            ++gauss_count[point.element][nearest];
+          }
+      }
+  }
+
+  std::vector<std::vector<double>> Homogenization::apply(const std::vector<double> &point_values,
+                                                         const double passive_value) const
+  {
+    if (point_values.size() != point_element.size())
+      throw std::logic_error("Homogenization::apply: " + std::to_string(point_values.size()) +
+                             " values for " + std::to_string(point_element.size()) +
+                             " fibre points");
+    std::vector<std::vector<double>> sums(gauss_count.size());
+    std::vector<double> element_sum(gauss_count.size(), 0.0);
+    for (std::size_t e = 0; e < gauss_count.size(); ++e)
+      sums[e].assign(gauss_count[e].size(), 0.0);
+    // Sequential in fibre-point order: the result does not depend on threads or processes.
+    for (std::size_t i = 0; i < point_values.size(); ++i)
+      {
+        sums[point_element[i]][point_gauss[i]] += point_values[i];
+        element_sum[point_element[i]] += point_values[i];
+      }
+    for (std::size_t e = 0; e < sums.size(); ++e)
+      for (std::size_t q = 0; q < sums[e].size(); ++q)
+        {
+          if (element_count[e] == 0)
+            sums[e][q] = passive_value;
+          else if (gauss_count[e][q] == 0)
+            sums[e][q] = element_sum[e] / element_count[e];
+          else
+            sums[e][q] /= gauss_count[e][q];
+        }
+    return sums;
+  }
+} // namespace musculus::coupling

@@ -1,0 +1,63 @@
+#pragma once
+
+#include "anatomy/fibres.h"
+
+#include <deal.II/base/point.h>
+
+#include <vector>
+
+namespace musculus::coupling
+{
+  /**
+   * Upscaling of fibre-point fields to the Gauss points of the mechanics mesh (SPEC.md section 9).
+   *
+   * At each Gauss point, a field (A_1, A_2) is the average over the fibre grid points in its
+   * vicinity: the points of the same element whose nearest Gauss point, in physical space, is this
+   * one. A Gauss point with no fibre point in its vicinity takes the average of its element; an
+   * element with no fibre points is passive (its Gauss points get the value `passive_value`, and
+   * is_passive() says so).
+   *
+   * The map is computed once from the fibre geometry and the Gauss points' physical positions (in
+   * whatever order the mechanics numbers them); apply() is then a sparse average per coupling step.
+   *
+   * Fibre-point fields are flat vectors: fibre after fibre in FibreSet order, point after point
+   * along each fibre (index point_offset(f) + p).
+   */
+  class Homogenization
+  {
+  public:
+    /**
+     * @param fibres the fibres; FibrePoint::element and ::x are used.
+     * @param gauss_points gauss_points[e][q] is the physical position of Gauss point q of element
+     * e.
+     */
+    Homogenization(const anatomy::FibreSet &fibres,
+                   const std::vector<std::vector<dealii::Point<3>>> &gauss_points);
+
+    /// Number of fibre points (the length of a fibre-point field).
+    std::size_t n_fibre_points() const { return point_element.size(); }
+    /// Index of the first point of fibre @p f in a fibre-point field.
+    std::size_t point_offset(const unsigned int f) const { return offsets[f]; }
+    /// Whether element @p e has no fibre points (passive tissue, matrix law only).
+    bool is_passive(const unsigned int e) const { return element_count[e] == 0; }
+    /// The Gauss point (of its own element) each fibre point maps to.
+    unsigned int gauss_point_of(const std::size_t point) const { return point_gauss[point]; }
+    /// The element each fibre point lies in.
+    unsigned int element_of(const std::size_t point) const { return point_element[point]; }
+
+    /**
+     * Averages @p point_values (one per fibre point) onto the Gauss points: result[e][q].
+     * Passive elements get @p passive_value.
+     */
+    std::vector<std::vector<double>> apply(const std::vector<double> &point_values,
+                                           double passive_value = 0.0) const;
+
+  private:
+    std::vector<std::size_t> offsets;        ///< per fibre, first point index
+    std::vector<unsigned int> point_element; ///< per fibre point
+    std::vector<unsigned int> point_gauss;   ///< per fibre point
+    std::vector<unsigned int> element_count; ///< fibre points per element
+    std::vector<std::vector<unsigned int>>
+      gauss_count; ///< fibre points per element and Gauss point
+  };
+} // namespace musculus::coupling
