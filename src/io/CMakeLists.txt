@@ -2,6 +2,7 @@ add_library(musculus_io STATIC
   atomic_file.cc
   csv.cc
   parameter_file.cc
+  progress.cc
 )
 add_library(musculus::io ALIAS musculus_io)
 musculus_setup_target(musculus_io)
