@@ -1,0 +1,9 @@
+# Meshes (readers, built-in TA template), fibre embedding, motor-unit pool structure (SPEC.md sections 1-3).
+add_library(musculus_anatomy STATIC
+  muscle_mesh.cc
+  motor_unit_parameters.cc
+  motor_units.cc
+)
+add_library(musculus::anatomy ALIAS musculus_anatomy)
+musculus_setup_target(musculus_anatomy)
+target_link_libraries(musculus_anatomy musculus::io)
