@@ -37,4 +37,5 @@ function(musculus_add_test name)
 endfunction()
 
 add_subdirectory(io)
+add_subdirectory(anatomy)
 add_subdirectory(coupling)

@@ -1,0 +1,330 @@
+#include "anatomy/motor_units.h"
+
+#include "io/input_error.h"
+
+#include <deal.II/base/exceptions.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+#include <string>
+
+namespace musculus::anatomy
+{
+  double uniform_01(RandomGenerator &rng)
+  {
+    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  }
+
+  std::uint64_t uniform_index(RandomGenerator &rng, const std::uint64_t n)
+  {
+    // Draws below 2^64 mod n would make small results more likely; reject them.
+    const std::uint64_t threshold = (0 - n) % n;
+    while (true)
+      {
+        const std::uint64_t x = rng();
+        if (x >= threshold)
+          return x % n;
+      }
+  }
+
+  double standard_normal(RandomGenerator &rng)
+  {
+    // 1 - u lies in (0, 1], so the logarithm is finite.
+    const double u1 = 1.0 - uniform_01(rng);
+    const double u2 = uniform_01(rng);
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+  namespace
+  {
+    std::string to_string(const double x)
+    {
+      std::ostringstream out;
+      out << x;
+      return out.str();
+    }
+
+    /// Rounded sizes for a given f_1 (Eq. 1 rounding rules): nearest integer, >= 1, last =
+    /// remainder.
+    std::vector<unsigned int>
+    round_sizes(const std::vector<double> &growth, const double f_1, const unsigned int n_fibres)
+    {
+      const std::size_t m = growth.size();
+      std::vector<unsigned int> rounded(m);
+      long long sum = 0;
+      for (std::size_t i = 0; i + 1 < m; ++i)
+        {
+          rounded[i] = std::max<long long>(1, std::llround(f_1 * growth[i]));
+          sum += rounded[i];
+        }
+      const long long last = static_cast<long long>(n_fibres) - sum;
+      rounded[m - 1]       = last < 0 ? 0u : static_cast<unsigned int>(last);
+      return rounded;
+    }
+
+    bool increasing_at_end(const std::vector<unsigned int> &rounded)
+    {
+      const std::size_t m = rounded.size();
+      return rounded[m - 1] >= 1 && (m < 2 || rounded[m - 1] >= rounded[m - 2]);
+    }
+  } // namespace
+
+  MotorUnitSizes motor_unit_sizes(const unsigned int n_fibres,
+                                  const unsigned int n_motor_units,
+                                  const double fibre_ratio,
+                                  const SizeExponent exponent)
+  {
+    if (n_motor_units == 0)
+      throw InputError("parameter 'Motor units/Number of motor units' = 0: expected at least 1");
+    if (n_motor_units > n_fibres)
+      throw InputError(
+        "parameter 'Motor units/Number of motor units' = " + std::to_string(n_motor_units) +
+        ": more motor units than the " + std::to_string(n_fibres) +
+        " embedded fibres (each MU needs at least one fibre; use fewer MUs or a "
+        "smaller fibre diameter)");
+    if (!(fibre_ratio >= 1.0) || !std::isfinite(fibre_ratio))
+      throw InputError("parameter 'Motor units/Fibre ratio' = " + to_string(fibre_ratio) +
+                       ": expected a number >= 1");
+
+    const unsigned int m = n_motor_units;
+    std::vector<double> growth(m);
+    for (unsigned int i = 1; i <= m; ++i)
+      {
+        const double e = exponent == SizeExponent::literal
+                           ? static_cast<double>(i - 1) / m
+                           : (m > 1 ? static_cast<double>(i - 1) / (m - 1) : 0.0);
+        growth[i - 1]  = std::exp(e * std::log(fibre_ratio));
+      }
+
+    MotorUnitSizes sizes;
+    // sum_i f_i = f_1 sum_i growth_i is linear in f_1: the iteration is a single division.
+    sizes.f_1 = n_fibres / std::accumulate(growth.begin(), growth.end(), 0.0);
+    sizes.exact.resize(m);
+    for (unsigned int i = 0; i < m; ++i)
+      sizes.exact[i] = sizes.f_1 * growth[i];
+    sizes.rounded = round_sizes(growth, sizes.f_1, n_fibres);
+
+    if (!increasing_at_end(sizes.rounded))
+      {
+        // Few fibres per MU: the floor of 1 and rounding took too many. The remainder f_m decreases
+        // monotonically with f_1, and f_1 -> 0 gives f_m = f^M - m + 1 >= 1, so bisect on f_1.
+        double good = 0.0, bad = sizes.f_1;
+        for (unsigned int iteration = 0; iteration < 200; ++iteration)
+          {
+            const double middle = 0.5 * (good + bad);
+            (increasing_at_end(round_sizes(growth, middle, n_fibres)) ? good : bad) = middle;
+          }
+        sizes.rounded = round_sizes(growth, good, n_fibres);
+      }
+    return sizes;
+  }
+
+  unsigned int n_slow_motor_units(const std::vector<unsigned int> &sizes,
+                                  const double slow_fraction)
+  {
+    if (!(slow_fraction >= 0.0 && slow_fraction <= 1.0))
+      throw InputError("parameter 'Motor units/Slow fibre fraction' = " + to_string(slow_fraction) +
+                       ": expected a fraction in [0, 1]");
+    const double total = static_cast<double>(
+      std::accumulate(sizes.begin(), sizes.end(), static_cast<unsigned long>(0)));
+    unsigned int best        = 0;
+    double best_distance     = std::abs(0.0 - slow_fraction);
+    unsigned long cumulative = 0;
+    for (unsigned int l = 1; l <= sizes.size(); ++l)
+      {
+        cumulative += sizes[l - 1];
+        const double distance = std::abs(cumulative / total - slow_fraction);
+        if (distance < best_distance)
+          {
+            best          = l;
+            best_distance = distance;
+          }
+      }
+    return best;
+  }
+
+  WeightingCentres weighting_centres(const FibreSet &fibres,
+                                     const MotorUnitParameters &parameters,
+                                     const CompartmentRoles &roles)
+  {
+    const auto centroid =
+      [&fibres](const std::optional<unsigned int> compartment) -> std::optional<dealii::Point<3>> {
+      if (!compartment)
+        return std::nullopt;
+      dealii::Point<3> sum;
+      unsigned int n = 0;
+      for (const auto &fibre : fibres.fibres)
+        if (fibre.compartment == *compartment)
+          {
+            sum += fibre.midpoint;
+            ++n;
+          }
+      if (n == 0)
+        return std::nullopt;
+      return dealii::Point<3>(sum / n);
+    };
+    WeightingCentres centres;
+    centres.slow =
+      parameters.slow_weighting_centre ? parameters.slow_weighting_centre : centroid(roles.deep);
+    centres.fast = parameters.fast_weighting_centre ? parameters.fast_weighting_centre
+                                                    : centroid(roles.superficial);
+    return centres;
+  }
+
+  double MotorUnitPool::slow_fibre_fraction() const
+  {
+    unsigned long slow = 0, total = 0;
+    for (const auto &mu : motor_units)
+      {
+        total += mu.fibres.size();
+        if (mu.type == FibreType::slow)
+          slow += mu.fibres.size();
+      }
+    return total > 0 ? static_cast<double>(slow) / total : 0.0;
+  }
+
+  MotorUnitPool build_motor_unit_pool(const FibreSet &fibres,
+                                      const MotorUnitParameters &parameters,
+                                      const CompartmentRoles &roles,
+                                      RandomGenerator &rng)
+  {
+    const unsigned int n = fibres.fibres.size();
+    const double d       = fibres.diameter;
+    if (!(d > 0.0))
+      throw InputError("fibre diameter d = " + to_string(d) + " mm: expected a positive number");
+    if (!(parameters.phi > 0.0 && parameters.phi <= 1.0))
+      throw InputError("parameter 'Motor units/Phi' = " + to_string(parameters.phi) +
+                       ": expected a fraction in (0, 1]");
+    if (!(parameters.omega >= 0.0) || !std::isfinite(parameters.omega))
+      throw InputError("parameter 'Motor units/Omega' = " + to_string(parameters.omega) +
+                       ": expected a number >= 0");
+    if (n == 0)
+      throw InputError("no fibres to group into motor units (the geometry gave no fibres at "
+                       "fibre diameter " +
+                       to_string(d) + " mm)");
+
+    MotorUnitPool pool;
+    pool.sizes           = motor_unit_sizes(n,
+                                  parameters.n_motor_units,
+                                  parameters.fibre_ratio,
+                                  parameters.size_exponent);
+    pool.n_slow          = n_slow_motor_units(pool.sizes.rounded, parameters.slow_fraction);
+    pool.centres         = weighting_centres(fibres, parameters, roles);
+    const unsigned int m = parameters.n_motor_units;
+
+    // Eq. 3: d_{k,t} for every midpoint; Eq. 4: sigma_t from their range.
+    std::vector<double> distance[2];
+    double min_distance[2] = {0, 0}, sigma[2] = {0, 0};
+    const std::optional<dealii::Point<3>> centre_of[2] = {pool.centres.slow, pool.centres.fast};
+    for (unsigned int t = 0; t < 2; ++t)
+      if (centre_of[t])
+        {
+          distance[t].resize(n);
+          for (unsigned int k = 0; k < n; ++k)
+            distance[t][k] = fibres.fibres[k].midpoint.distance(*centre_of[t]);
+          const auto [lo, hi] = std::minmax_element(distance[t].begin(), distance[t].end());
+          min_distance[t]     = *lo;
+          sigma[t]            = 2.0 * parameters.omega / 3.0 * (*hi - *lo);
+        }
+    pool.sigma_slow = sigma[0];
+    pool.sigma_fast = sigma[1];
+
+    // Eqs. 4-5: territory centres, MU 1 to m.
+    pool.motor_units.resize(m);
+    std::vector<unsigned int> candidates;
+    for (unsigned int i = 0; i < m; ++i)
+      {
+        MotorUnit &mu    = pool.motor_units[i];
+        mu.type          = i < pool.n_slow ? FibreType::slow : FibreType::fast;
+        mu.n_fibres      = pool.sizes.rounded[i];
+        const unsigned t = mu.type == FibreType::slow ? 0 : 1;
+        if (!centre_of[t])
+          mu.centre_fibre = uniform_index(rng, n);
+        else
+          {
+            const double X       = sigma[t] * standard_normal(rng);
+            mu.target_distance   = min_distance[t] + std::abs(X);
+            unsigned int nearest = 0;
+            for (unsigned int k = 1; k < n; ++k)
+              if (std::abs(distance[t][k] - mu.target_distance) <
+                  std::abs(distance[t][nearest] - mu.target_distance))
+                nearest = k;
+            // The tie band: midpoints at about the same distance (within half a fibre diameter) are
+            // equally good centres; choosing among them spreads territories around W^t.
+            candidates.clear();
+            for (unsigned int k = 0; k < n; ++k)
+              if (std::abs(distance[t][k] - distance[t][nearest]) <= 0.5 * d)
+                candidates.push_back(k);
+            mu.centre_fibre = candidates[uniform_index(rng, candidates.size())];
+          }
+        mu.territory_centre = fibres.fibres[mu.centre_fibre].midpoint;
+      }
+
+    // Eqs. 6-7: territories and assignment, smallest MU first.
+    const double rho = parameters.phi / (d * d);
+    std::vector<bool> taken(n, false);
+    std::vector<std::pair<double, unsigned>> by_distance;
+    pool.motor_unit_of_fibre.assign(n, static_cast<unsigned int>(-1));
+    for (unsigned int i = 0; i < m; ++i)
+      {
+        MotorUnit &mu = pool.motor_units[i];
+        by_distance.clear();
+        for (unsigned int k = 0; k < n; ++k)
+          if (!taken[k])
+            by_distance.emplace_back(fibres.fibres[k].midpoint.distance(mu.territory_centre), k);
+        std::sort(by_distance.begin(), by_distance.end());
+        const auto n_within = [&by_distance](const double radius) {
+          return static_cast<unsigned int>(
+            std::upper_bound(by_distance.begin(),
+                             by_distance.end(),
+                             std::make_pair(radius, static_cast<unsigned>(-1))) -
+            by_distance.begin());
+        };
+        mu.initial_radius       = std::sqrt(mu.n_fibres / (rho * M_PI));
+        mu.radius               = mu.initial_radius;
+        mu.n_candidates_initial = n_within(mu.radius);
+        // The sizes sum to the fibre count, so at least f_i fibres remain and the loop ends.
+        while (n_within(mu.radius) < mu.n_fibres)
+          {
+            mu.radius *= 1.05;
+            ++mu.n_growth_steps;
+          }
+        candidates.clear();
+        for (unsigned int j = 0; j < n_within(mu.radius); ++j)
+          candidates.push_back(by_distance[j].second);
+        // Index order, so that the draw does not depend on how ties in distance were sorted.
+        std::sort(candidates.begin(), candidates.end());
+        for (unsigned int j = 0; j < mu.n_fibres; ++j)
+          std::swap(candidates[j], candidates[j + uniform_index(rng, candidates.size() - j)]);
+        mu.fibres.assign(candidates.begin(), candidates.begin() + mu.n_fibres);
+        std::sort(mu.fibres.begin(), mu.fibres.end());
+        for (const unsigned int k : mu.fibres)
+          {
+            taken[k]                    = true;
+            pool.motor_unit_of_fibre[k] = i;
+          }
+      }
+    return pool;
+  }
+
+  MotorUnitPool build_motor_unit_pool(const FibreSet &fibres,
+                                      const MotorUnitParameters &parameters,
+                                      const CompartmentRoles &roles,
+                                      const std::uint64_t seed)
+  {
+    RandomGenerator rng(seed);
+    return build_motor_unit_pool(fibres, parameters, roles, rng);
+  }
+
+  void assign_motor_units(const MotorUnitPool &pool, FibreSet &fibres)
+  {
+    AssertDimension(pool.motor_unit_of_fibre.size(), fibres.fibres.size());
+    for (unsigned int k = 0; k < fibres.fibres.size(); ++k)
+      {
+        fibres.fibres[k].motor_unit = pool.motor_unit_of_fibre[k];
+        fibres.fibres[k].type       = pool.motor_units[pool.motor_unit_of_fibre[k]].type;
+      }
+  }
+} // namespace musculus::anatomy
