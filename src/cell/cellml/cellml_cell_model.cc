@@ -1,0 +1,150 @@
+#include "cell/cellml/cellml_cell_model.h"
+
+#include "cell/cellml/reader.h"
+#include "io/input_error.h"
+
+#include <array>
+#include <cmath>
+
+namespace musculus::cell::cellml
+{
+  namespace
+  {
+    /// The first of @p candidates that names a variable of kind @p kind (or of kind @p other_kind).
+    unsigned int first_of(const ModelDescription &model,
+                          const std::vector<std::string> &candidates,
+                          const std::vector<VariableKind> &kinds)
+    {
+      for (const auto &candidate : candidates)
+        {
+          const unsigned int v = model.find_or_invalid(candidate);
+          if (v == invalid_index)
+            continue;
+          for (const VariableKind kind : kinds)
+            if (model.variables[v].kind == kind)
+              return v;
+        }
+      return invalid_index;
+    }
+
+    std::string list(const std::vector<std::string> &names)
+    {
+      std::string text;
+      for (const auto &n : names)
+        text += (text.empty() ? "" : ", ") + n;
+      return text;
+    }
+  } // namespace
+
+  CellmlCellModel::CellmlCellModel(const std::string &filename,
+                                   const CellmlCellModelOptions &options)
+      : CellmlCellModel(read_cellml(filename), options)
+  {
+  }
+
+  CellmlCellModel::CellmlCellModel(ModelDescription description,
+                                   const CellmlCellModelOptions &options)
+      : interpreter(std::move(description))
+      , single_stimulus_end(options.single_stimulus_end)
+  {
+    const ModelDescription &model = interpreter.description();
+    model_name                    = options.name.empty() ? model.name : options.name;
+    for (const unsigned int s : model.states)
+      states.push_back(
+        {model.variables[s].name, model.variables[s].units, model.variables[s].component});
+    for (const unsigned int p : model.parameters)
+      parameters.push_back(
+        {model.variables[p].name, model.variables[p].units, model.variables[p].component});
+
+    const std::vector<std::string> potential_names =
+      options.membrane_potential.empty() ? std::vector<std::string>{"vS", "V", "v", "V_m", "Vm"}
+                                         : std::vector<std::string>{options.membrane_potential};
+    const unsigned int v = first_of(model, potential_names, {VariableKind::state});
+    if (v == invalid_index)
+      throw InputError("the CellML model '" + model.name + "' (" + model.filename +
+                       ") has no state named " + list(potential_names) +
+                       " for the membrane potential; name it in the options");
+    membrane_potential = model.variables[v].index;
+
+    const std::vector<std::string> capacitance_names =
+      options.capacitance.empty() ? std::vector<std::string>{"C_m", "Cm", "C_sl", "C"}
+                                  : std::vector<std::string>{options.capacitance};
+    const unsigned int c = first_of(model, capacitance_names, {VariableKind::parameter});
+    if (c == invalid_index)
+      throw InputError("the CellML model '" + model.name + "' (" + model.filename +
+                       ") has no parameter named " + list(capacitance_names) +
+                       " for the membrane capacitance; name it in the options");
+    capacitance = model.variables[c].index;
+
+    const std::vector<std::string> stimulus_names =
+      options.stimulus.empty()
+        ? std::vector<std::string>{"I_HH", "i_Stim", "I_stim", "i_stim", "I_stim_"}
+        : std::vector<std::string>{options.stimulus};
+    stimulus = first_of(model, stimulus_names, {VariableKind::algebraic, VariableKind::parameter});
+    if (!options.stimulus.empty() && stimulus == invalid_index)
+      throw InputError("the CellML model '" + model.name + "' (" + model.filename +
+                       ") has no parameter or algebraic variable '" + options.stimulus +
+                       "' for the stimulus");
+
+    crossbridges = model.find_or_invalid("A_1") != invalid_index &&
+                   model.find_or_invalid("A_2") != invalid_index;
+  }
+
+  double CellmlCellModel::parameter(const std::string &name) const
+  {
+    return interpreter.parameter(name);
+  }
+
+  void CellmlCellModel::set_parameter(const std::string &name, const double value)
+  {
+    interpreter.set_parameter(name, value);
+  }
+
+  double CellmlCellModel::membrane_capacitance() const
+  {
+    return interpreter.parameter_values()[capacitance];
+  }
+
+  void CellmlCellModel::rhs(const double t, const double *y, const double i_app, double *dydt) const
+  {
+    Interpreter::Override off{stimulus, 0.0};
+    const Interpreter::Override *override = nullptr;
+    if (stimulus != invalid_index &&
+        (own_stimulus == OwnStimulus::none ||
+         (own_stimulus == OwnStimulus::single && !(t < single_stimulus_end))))
+      override = &off;
+    interpreter.rhs(t, y, dydt, override);
+    // CellModel convention: + i_app / C_m on the membrane potential (uA/cm^2 over uF/cm^2 = mV/ms).
+    dydt[membrane_potential] += i_app / membrane_capacitance();
+  }
+
+  void CellmlCellModel::rhs_batch(const double t,
+                                  const Batch *y,
+                                  const Batch &i_app,
+                                  Batch *dydt,
+                                  Batch *a) const
+  {
+    constexpr std::size_t lanes = Batch::size;
+    const unsigned int n        = n_states();
+    std::vector<std::array<double, lanes>> in(n), out(n);
+    for (unsigned int s = 0; s < n; ++s)
+      y[s].store_unaligned(in[s].data());
+    std::array<double, lanes> current;
+    i_app.store_unaligned(current.data());
+    std::vector<double> y_lane(n), dydt_lane(n);
+    for (std::size_t lane = 0; lane < lanes; ++lane)
+      {
+        for (unsigned int s = 0; s < n; ++s)
+          y_lane[s] = in[s][lane];
+        rhs(t, y_lane.data(), current[lane], dydt_lane.data());
+        for (unsigned int s = 0; s < n; ++s)
+          out[s][lane] = dydt_lane[s];
+      }
+    for (unsigned int s = 0; s < n; ++s)
+      {
+        dydt[s] = Batch::load_unaligned(out[s].data());
+        if (a != nullptr)
+          a[s] = Batch(0.0);
+      }
+  }
+} // namespace musculus::cell::cellml

@@ -1,0 +1,89 @@
+#pragma once
+
+#include "cell/cell_model.h"
+#include "cell/cellml/interpreter.h"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace musculus::cell::cellml
+{
+  /// How a CellML model maps onto the CellModel interface; empty names mean "find it" (see below).
+  struct CellmlCellModelOptions
+  {
+    /// The model's short name; default: the CellML model's name attribute.
+    std::string name;
+    /// The membrane-potential state; default: the first state named vS, V, v, V_m or Vm.
+    std::string membrane_potential;
+    /// The membrane-capacitance parameter that i_app is divided by; default: the first parameter
+    /// named C_m, Cm, C_sl or C. It must be in uF/cm^2 when i_app is in uA/cm^2 and time in ms.
+    std::string capacitance;
+    /// The model's own stimulus (a parameter or algebraic variable); default: the first of I_HH,
+    /// i_Stim, I_stim, i_stim, I_stim_ that exists; none if the model has none of them.
+    std::string stimulus;
+    /// OwnStimulus::single keeps the stimulus as written for t < this time (ms) and 0 after: the
+    /// published Shorten protocol has its first pulse on [0, 0.5) ms and the next at 50 ms.
+    double single_stimulus_end = 1.0;
+  };
+
+  /**
+   * Any CellML cell model behind the CellModel interface, evaluated by the Interpreter.
+   *
+   * - States, their names, units and components, and initial values come from the file; parameters
+   * are its constants (variables with an initial_value and no equation).
+   * - i_app enters as dV/dt += i_app / C_m (the CellModel convention), V and C_m as in the options.
+   * - The own stimulus: periodic evaluates the stimulus variable as written in the file (for the
+   *   Shorten fast-twitch file, nine 150 uA/cm^2 pulses of 0.5 ms every 50 ms); none replaces it by
+   * 0; single keeps it as written for t < single_stimulus_end only. A model without a stimulus
+   * variable ignores the setting. The default is none, as for every CellModel.
+   * - rhs_batch loops over the lanes (no SIMD): it serves checks, not production; it returns a = 0
+   * and rush_larsen_states() is all false (no state is declared a gating variable).
+   */
+  class CellmlCellModel : public CellModel
+  {
+  public:
+    /// Reads @p filename (read_cellml; throws InputError on any problem).
+    explicit CellmlCellModel(const std::string &filename,
+                             const CellmlCellModelOptions &options = {});
+    /// From a description already read.
+    explicit CellmlCellModel(ModelDescription description,
+                             const CellmlCellModelOptions &options = {});
+
+    std::string name() const override { return model_name; }
+    const std::vector<VariableInfo> &state_info() const override { return states; }
+    std::vector<double> initial_state() const override { return interpreter.initial_state(); }
+    const std::vector<VariableInfo> &parameter_info() const override { return parameters; }
+    double parameter(const std::string &name) const override;
+    void set_parameter(const std::string &name, double value) override;
+    unsigned int membrane_potential_index() const override { return membrane_potential; }
+    double membrane_capacitance() const override;
+    bool has_crossbridges() const override { return crossbridges; }
+
+    void rhs(double t, const double *y, double i_app, double *dydt) const override;
+    void rhs_batch(double t,
+                   const Batch *y,
+                   const Batch &i_app,
+                   Batch *dydt,
+                   Batch *a = nullptr) const override;
+
+    /// A copy with the same parameters, options and own-stimulus setting.
+    std::unique_ptr<CellModel> clone() const { return std::make_unique<CellmlCellModel>(*this); }
+
+    /// The interpreter (and through it the model description).
+    const Interpreter &get_interpreter() const { return interpreter; }
+    /// Index into the description's variables of the stimulus variable, or invalid_index.
+    unsigned int stimulus_variable() const { return stimulus; }
+
+  private:
+    Interpreter interpreter;
+    std::string model_name;
+    std::vector<VariableInfo> states;
+    std::vector<VariableInfo> parameters;
+    unsigned int membrane_potential = invalid_index;
+    unsigned int capacitance        = invalid_index; ///< index into the parameters
+    unsigned int stimulus           = invalid_index;
+    double single_stimulus_end;
+    bool crossbridges = false;
+  };
+} // namespace musculus::cell::cellml
