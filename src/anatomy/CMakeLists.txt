@@ -1,6 +1,12 @@
 # Meshes (readers, built-in TA template), fibre embedding, motor-unit pool structure (SPEC.md sections 1-3).
 add_library(musculus_anatomy STATIC
+  anatomy_output.cc
+  exgrid_reader.cc
+  fibre_embedding.cc
+  geometry.cc
+  mesh_readers.cc
   muscle_mesh.cc
+  parameters.cc
   motor_unit_parameters.cc
   motor_units.cc
 )

@@ -1,0 +1,377 @@
+#include "anatomy/fibre_embedding.h"
+
+#include "io/input_error.h"
+
+#include <deal.II/base/quadrature_lib.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <unordered_map>
+
+namespace musculus::anatomy
+{
+  EmbeddingOptions::EmbeddingOptions(const AnatomyParameters &parameters)
+      : diameter(parameters.fibre_diameter)
+      , spacing(parameters.grid_spacing)
+      , max_kink_angle(parameters.max_kink_angle)
+  {
+  }
+
+  namespace
+  {
+    constexpr unsigned int invalid = static_cast<unsigned int>(-1);
+
+    unsigned int start_face(const Element &element)
+    {
+      return 2 * element.fibre.axis + (element.fibre.reversed ? 1 : 0);
+    }
+
+    unsigned int end_face(const Element &element)
+    {
+      return 2 * element.fibre.axis + (element.fibre.reversed ? 0 : 1);
+    }
+
+    /// Local coordinates on the fibre line of an element: parameter t in [0,1] from start to end
+    /// face.
+    dealii::Point<3>
+    fibre_xi(const Element &element, const double a, const double b, const double t)
+    {
+      dealii::Point<3> xi    = face_to_cell(start_face(element), a, b);
+      xi[element.fibre.axis] = element.fibre.reversed ? 1 - t : t;
+      return xi;
+    }
+
+    /// |dx/dt| along the fibre line.
+    double speed(const Element &element, const dealii::Point<3> &xi)
+    {
+      const dealii::Tensor<2, 3> J = jacobian(element, xi);
+      return std::sqrt(J[0][element.fibre.axis] * J[0][element.fibre.axis] +
+                       J[1][element.fibre.axis] * J[1][element.fibre.axis] +
+                       J[2][element.fibre.axis] * J[2][element.fibre.axis]);
+    }
+
+    /// One element's piece of a fibre: the line (a, b) and the arc length table along it.
+    struct Segment
+    {
+      unsigned int element;
+      double a, b;
+      std::vector<double> table; ///< arc length from the start face at t = j / (table.size() - 1)
+      double length() const { return table.back(); }
+    };
+
+    const dealii::QGauss<1> &segment_rule()
+    {
+      static const dealii::QGauss<1> rule(4);
+      return rule;
+    }
+
+    /// Arc length of the fibre line of @p element from t0 to t1 (4-point Gauss).
+    double
+    arc(const Element &element, const double a, const double b, const double t0, const double t1)
+    {
+      const auto &q = segment_rule();
+      double s      = 0;
+      for (unsigned int i = 0; i < q.size(); ++i)
+        s += q.weight(i) * speed(element, fibre_xi(element, a, b, t0 + (t1 - t0) * q.point(i)[0]));
+      return s * (t1 - t0);
+    }
+
+    Segment
+    make_segment(const Element &element, const unsigned int index, const double a, const double b)
+    {
+      constexpr unsigned int n_intervals = 32;
+      Segment segment{index, a, b, std::vector<double>(n_intervals + 1, 0.0)};
+      for (unsigned int j = 0; j < n_intervals; ++j)
+        segment.table[j + 1] =
+          segment.table[j] +
+          arc(element, a, b, double(j) / n_intervals, double(j + 1) / n_intervals);
+      return segment;
+    }
+
+    /// The t in [0,1] at arc length @p s (0 <= s <= length) along a segment: table, then Newton.
+    double parameter_at(const Element &element, const Segment &segment, const double s)
+    {
+      const unsigned int n = segment.table.size() - 1;
+      unsigned int j =
+        std::upper_bound(segment.table.begin(), segment.table.end(), s) - segment.table.begin();
+      j               = std::min(std::max(j, 1u), n) - 1;
+      const double t0 = double(j) / n;
+      double t        = t0 + (s - segment.table[j]) / (segment.table[j + 1] - segment.table[j]) / n;
+      for (unsigned int iteration = 0; iteration < 8; ++iteration)
+        {
+          const double residual = segment.table[j] + arc(element, segment.a, segment.b, t0, t) - s;
+          const double dt = -residual / speed(element, fibre_xi(element, segment.a, segment.b, t));
+          t               = std::min(1.0, std::max(0.0, t + dt));
+          if (std::abs(dt) < 1e-14)
+            break;
+        }
+      return t;
+    }
+
+    /// A seed: the chain, the first element's start-face coordinates and the seed's position.
+    struct Seed
+    {
+      unsigned int chain;
+      double a, b;
+      dealii::Point<3> x;
+      dealii::Tensor<1, 3> direction;
+    };
+  } // namespace
+
+  std::vector<std::vector<unsigned int>> fibre_chains(const MuscleMesh &mesh,
+                                                      const double max_kink_angle)
+  {
+    const unsigned int n_elements = mesh.elements.size();
+    std::vector<unsigned int> successor(n_elements, invalid), predecessor(n_elements, invalid);
+    const double min_cos = std::cos(max_kink_angle * M_PI / 180);
+    for (unsigned int e = 0; e < n_elements; ++e)
+      {
+        const Element &element = mesh.elements[e];
+        if (!element.fibre.is_muscle())
+          continue;
+        const FaceNeighbour &across = mesh.neighbours[e][end_face(element)];
+        if (across.at_boundary())
+          continue;
+        const Element &next = mesh.elements[across.element];
+        if (!next.fibre.is_muscle() || across.face != start_face(next))
+          continue;
+        const dealii::Tensor<1, 3> out =
+          fibre_direction(element, face_to_cell(end_face(element), 0.5, 0.5));
+        const dealii::Tensor<1, 3> in =
+          fibre_direction(next, face_to_cell(start_face(next), 0.5, 0.5));
+        if (out * in >= min_cos)
+          {
+            successor[e]                = across.element;
+            predecessor[across.element] = e;
+          }
+      }
+    std::vector<std::vector<unsigned int>> chains;
+    std::vector<bool> used(n_elements, false);
+    for (unsigned int e = 0; e < n_elements; ++e)
+      if (mesh.elements[e].fibre.is_muscle() && predecessor[e] == invalid)
+        {
+          chains.emplace_back();
+          for (unsigned int c = e; c != invalid; c = successor[c])
+            {
+              chains.back().push_back(c);
+              used[c] = true;
+            }
+        }
+    for (unsigned int e = 0; e < n_elements; ++e)
+      if (mesh.elements[e].fibre.is_muscle() && !used[e])
+        throw InputError(mesh.source + ": the fibres of element " +
+                         std::to_string(mesh.elements[e].number) +
+                         " run in a closed loop of elements; a fibre must start and end on a face");
+    return chains;
+  }
+
+  FibreSet embed_fibres(const MuscleMesh &mesh, const EmbeddingOptions &options)
+  {
+    const double d = options.diameter;
+    const double h = options.spacing;
+    if (!(d > 0) || !(h > 0))
+      throw InputError("Anatomy: the fibre diameter and grid spacing must be positive");
+    const auto chains = fibre_chains(mesh, options.max_kink_angle);
+
+    // One reference direction for all lattices: the coordinate axis least aligned with the fibres
+    // on average, so that neighbouring start faces get nearly the same lattice.
+    dealii::Tensor<1, 3> mean_abs;
+    for (const auto &chain : chains)
+      {
+        const Element &first = mesh.elements[chain[0]];
+        const auto n         = fibre_direction(first, face_to_cell(start_face(first), 0.5, 0.5));
+        for (unsigned int k = 0; k < 3; ++k)
+          mean_abs[k] += std::abs(n[k]);
+      }
+    unsigned int reference_axis = 0;
+    for (unsigned int k = 1; k < 3; ++k)
+      if (mean_abs[k] < mean_abs[reference_axis])
+        reference_axis = k;
+
+    // Seeds, with a hash grid of cell size d to drop near-duplicates across start faces.
+    std::vector<Seed> seeds;
+    std::map<std::array<long long, 3>, std::vector<unsigned int>> grid;
+    const auto cell_of = [&](const dealii::Point<3> &x) {
+      return std::array<long long, 3>{{(long long)std::floor(x[0] / d),
+                                       (long long)std::floor(x[1] / d),
+                                       (long long)std::floor(x[2] / d)}};
+    };
+    for (unsigned int c = 0; c < chains.size(); ++c)
+      {
+        const Element &element  = mesh.elements[chains[c][0]];
+        const unsigned int face = start_face(element);
+        const auto n            = fibre_direction(element, face_to_cell(face, 0.5, 0.5));
+        dealii::Tensor<1, 3> r;
+        r[reference_axis]       = 1;
+        dealii::Tensor<1, 3> e1 = r - (r * n) * n;
+        if (e1.norm() < 1e-3)
+          {
+            r                           = dealii::Tensor<1, 3>();
+            r[(reference_axis + 1) % 3] = 1;
+            e1                          = r - (r * n) * n;
+          }
+        e1 /= e1.norm();
+        const dealii::Tensor<1, 3> e2 = dealii::cross_product_3d(n, e1);
+
+        const unsigned int ax = element.fibre.axis;
+        const unsigned int ia = ax == 0 ? 1 : 0;
+        const unsigned int ib = ax == 2 ? 1 : 2;
+        const auto project    = [&](const dealii::Point<3> &x) {
+          return std::array<double, 2>{{x * e1, x * e2}};
+        };
+        // Sample the face to bound its projection and to start Newton from the nearest sample.
+        constexpr unsigned int n_samples = 9;
+        std::vector<std::array<double, 4>> samples; // a, b, q1, q2
+        double q_min[2] = {1e300, 1e300}, q_max[2] = {-1e300, -1e300};
+        for (unsigned int j = 0; j < n_samples; ++j)
+          for (unsigned int i = 0; i < n_samples; ++i)
+            {
+              const double a = double(i) / (n_samples - 1), b = double(j) / (n_samples - 1);
+              const auto q = project(map_to_physical(element, face_to_cell(face, a, b)));
+              samples.push_back({{a, b, q[0], q[1]}});
+              for (unsigned int k = 0; k < 2; ++k)
+                {
+                  q_min[k] = std::min(q_min[k], q[k]);
+                  q_max[k] = std::max(q_max[k], q[k]);
+                }
+            }
+        for (long long j = (long long)std::ceil(q_min[1] / d); j * d <= q_max[1]; ++j)
+          for (long long i = (long long)std::ceil(q_min[0] / d); i * d <= q_max[0]; ++i)
+            {
+              const double target[2] = {i * d, j * d};
+              const auto nearest =
+                std::min_element(samples.begin(), samples.end(), [&](const auto &s, const auto &t) {
+                  return std::hypot(s[2] - target[0], s[3] - target[1]) <
+                         std::hypot(t[2] - target[0], t[3] - target[1]);
+                });
+              double a = (*nearest)[0], b = (*nearest)[1];
+              bool converged = false;
+              for (unsigned int iteration = 0; iteration < 30; ++iteration)
+                {
+                  const dealii::Point<3> xi = face_to_cell(face, a, b);
+                  const auto q              = project(map_to_physical(element, xi));
+                  const double r0 = q[0] - target[0], r1 = q[1] - target[1];
+                  if (std::hypot(r0, r1) < 1e-10 * d)
+                    {
+                      converged = true;
+                      break;
+                    }
+                  const dealii::Tensor<2, 3> J = jacobian(element, xi);
+                  dealii::Tensor<1, 3> ta, tb;
+                  for (unsigned int k = 0; k < 3; ++k)
+                    {
+                      ta[k] = J[k][ia];
+                      tb[k] = J[k][ib];
+                    }
+                  const double m00 = ta * e1, m01 = tb * e1, m10 = ta * e2, m11 = tb * e2;
+                  const double det = m00 * m11 - m01 * m10;
+                  if (std::abs(det) < 1e-300)
+                    break;
+                  const double da = -(m11 * r0 - m01 * r1) / det,
+                               db = -(-m10 * r0 + m00 * r1) / det;
+                  // Let the iterate leave [0,1]^2 a little (a root just outside is rejected below).
+                  a = std::min(1.5, std::max(-0.5, a + std::max(-0.5, std::min(0.5, da))));
+                  b = std::min(1.5, std::max(-0.5, b + std::max(-0.5, std::min(0.5, db))));
+                }
+              constexpr double eps = 1e-12;
+              if (!converged || a < -eps || a > 1 + eps || b < -eps || b > 1 + eps)
+                continue;
+              a                        = std::min(1.0, std::max(0.0, a));
+              b                        = std::min(1.0, std::max(0.0, b));
+              const dealii::Point<3> x = map_to_physical(element, face_to_cell(face, a, b));
+              const auto direction     = fibre_direction(element, face_to_cell(face, a, b));
+              // Drop a seed that doubles one already placed (on a neighbouring start face).
+              const auto home = cell_of(x);
+              bool duplicate  = false;
+              for (long long dx = -1; dx <= 1 && !duplicate; ++dx)
+                for (long long dy = -1; dy <= 1 && !duplicate; ++dy)
+                  for (long long dz = -1; dz <= 1 && !duplicate; ++dz)
+                    {
+                      const auto it = grid.find({{home[0] + dx, home[1] + dy, home[2] + dz}});
+                      if (it == grid.end())
+                        continue;
+                      for (const unsigned int other : it->second)
+                        {
+                          if (seeds[other].chain == c)
+                            continue;
+                          const dealii::Tensor<1, 3> delta = x - seeds[other].x;
+                          const double along               = delta * direction;
+                          if (delta.norm_square() - along * along < 0.25 * d * d &&
+                              std::abs(along) < 0.5 * d)
+                            {
+                              duplicate = true;
+                              break;
+                            }
+                        }
+                    }
+              if (duplicate)
+                continue;
+              grid[home].push_back(seeds.size());
+              seeds.push_back(Seed{c, a, b, x, direction});
+            }
+      }
+    if (seeds.empty())
+      {
+        std::ostringstream message;
+        message << "Anatomy/Fibre diameter: d = " << d << " mm is larger than the muscle of "
+                << mesh.source
+                << ": no fibre seed fits on any start face (SPEC.md section 2); choose a smaller d";
+        throw InputError(message.str());
+      }
+
+    FibreSet set;
+    set.diameter = d;
+    set.spacing  = h;
+    set.fibres.resize(seeds.size());
+    for (unsigned int k = 0; k < seeds.size(); ++k)
+      {
+        const Seed &seed  = seeds[k];
+        const auto &chain = chains[seed.chain];
+        // The fibre line through the chain: (a, b) carried across each face by the neighbour map.
+        std::vector<Segment> segments;
+        double a = seed.a, b = seed.b;
+        for (unsigned int s = 0; s < chain.size(); ++s)
+          {
+            const Element &element = mesh.elements[chain[s]];
+            segments.push_back(make_segment(element, chain[s], a, b));
+            if (s + 1 < chain.size())
+              {
+                const FaceNeighbour &across = mesh.neighbours[chain[s]][end_face(element)];
+                double a2 = across.swap ? b : a, b2 = across.swap ? a : b;
+                if (across.flip[0])
+                  a2 = 1 - a2;
+                if (across.flip[1])
+                  b2 = 1 - b2;
+                a = a2;
+                b = b2;
+              }
+          }
+        double total = 0;
+        for (const Segment &segment : segments)
+          total += segment.length();
+        const unsigned int n_intervals = std::max(1L, std::lround(total / h));
+        const auto point_at            = [&](double s) {
+          unsigned int g = 0;
+          while (g + 1 < segments.size() && s >= segments[g].length())
+            {
+              s -= segments[g].length();
+              ++g;
+            }
+          const Element &element = mesh.elements[segments[g].element];
+          const double t = parameter_at(element, segments[g], std::min(s, segments[g].length()));
+          const dealii::Point<3> xi = fibre_xi(element, segments[g].a, segments[g].b, t);
+          return FibrePoint{map_to_physical(element, xi), segments[g].element, xi};
+        };
+        Fibre &fibre = set.fibres[k];
+        fibre.points.reserve(n_intervals + 1);
+        for (unsigned int i = 0; i <= n_intervals; ++i)
+          fibre.points.push_back(point_at(total * i / n_intervals));
+        fibre.arc_length        = total;
+        const FibrePoint middle = point_at(0.5 * total);
+        fibre.midpoint          = middle.x;
+        fibre.compartment       = mesh.elements[middle.element].compartment;
+      }
+    return set;
+  }
+} // namespace musculus::anatomy

@@ -1,0 +1,52 @@
+#pragma once
+
+#include "anatomy/fibres.h"
+#include "anatomy/muscle_mesh.h"
+#include "anatomy/parameters.h"
+
+#include <vector>
+
+/**
+ * Fibre embedding (SPEC.md section 2): fibres as evenly spaced grid points along the local fibre
+ * coordinate of element chains, seeded about d apart perpendicular to the fibres.
+ */
+namespace musculus::anatomy
+{
+  /// What embed_fibres() needs from the parameters.
+  struct EmbeddingOptions
+  {
+    double diameter       = 2.0;    ///< d (mm)
+    double spacing        = 0.0625; ///< h (mm)
+    double max_kink_angle = 45;     ///< degrees (SPEC.md section 1)
+
+    EmbeddingOptions() = default;
+    /// The entries "Fibre diameter", "Grid spacing", "Maximum kink" of the "Anatomy" subsection.
+    explicit EmbeddingOptions(const AnatomyParameters &parameters);
+  };
+
+  /**
+   * The element chains a fibre runs through, in order (SPEC.md section 1): a fibre leaving muscle
+   * element e through its end face (xi_a = 1, or 0 if reversed) continues into the neighbour n if n
+   * is a muscle element whose start face is that face and whose fibre direction at the face centre
+   * turns by at most @p max_kink_angle degrees from e's; otherwise the fibre ends there. Every
+   * muscle element lies in exactly one chain; chains are ordered by their first element.
+   */
+  std::vector<std::vector<unsigned int>> fibre_chains(const MuscleMesh &mesh,
+                                                      double max_kink_angle);
+
+  /**
+   * Embeds the fibres (SPEC.md section 2). For each chain, seeds are the points of the square
+   * lattice of pitch d, in the plane normal to the fibre direction at the centre of the chain's
+   * start face (one fixed global orientation of the lattice axes), that fall inside that face's
+   * projection onto the plane; a seed within d/2 (perpendicular distance) of a seed already placed
+   * on another start face is dropped, so fibres from neighbouring faces do not double up along
+   * shared edges. Each fibre follows its xi_a coordinate line (the other two local coordinates
+   * fixed, carried across faces exactly by FaceNeighbour) to the end of the chain; its grid points
+   * are round(L/h) equal arc-length intervals (spacing within h/(2n) of h), computed by Newton's
+   * method on the arc length of the tri-quadratic curve. Midpoint at half the arc length;
+   * compartment of the element holding the midpoint.
+   *
+   * InputError if not a single fibre fits (d larger than the muscle's cross-section).
+   */
+  FibreSet embed_fibres(const MuscleMesh &mesh, const EmbeddingOptions &options);
+} // namespace musculus::anatomy

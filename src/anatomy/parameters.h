@@ -1,0 +1,102 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace musculus::anatomy
+{
+  /**
+   * Dimensions of the built-in tibialis anterior template (SPEC.md section 1), subsection
+   * "Anatomy/Template". Defaults from published human TA measurements (doc/anatomy.md).
+   */
+  struct TemplateParameters
+  {
+    double belly_length         = 250; ///< mm, along the muscle's long axis
+    double width                = 30;  ///< mm, largest medio-lateral width (mid-belly)
+    double fibre_length         = 75;  ///< mm, longest fibre (mid-belly)
+    double pennation_angle      = 10;  ///< degrees, between fibres and the central aponeurosis
+    double end_thickness        = 0.8; ///< compartment thickness at the ends / at mid-belly
+    double end_width            = 0.6; ///< width at the ends / at mid-belly
+    unsigned int n_along_length = 6;   ///< elements along the aponeurosis
+    unsigned int n_across_width = 2;   ///< elements across the width
+    unsigned int n_along_fibres = 2;   ///< elements along the fibres, per compartment
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm);
+  };
+
+  /// A list of element numbers (as in the mesh file) with one value each.
+  template <typename T>
+  using ElementAssignments = std::vector<std::pair<std::vector<unsigned int>, T>>;
+
+  /// The fibre direction of a group of elements: the local axis (0..2) and whether it is reversed.
+  struct FibreDirectionEntry
+  {
+    int axis      = 0;
+    bool reversed = false;
+  };
+
+  /// One named attachment given in the parameter file: (element number, deal.II face number) pairs.
+  struct AttachmentEntry
+  {
+    std::string name;
+    std::vector<std::pair<unsigned int, unsigned int>> faces;
+  };
+
+  /**
+   * Subsection "Anatomy": the muscle geometry and fibres (SPEC.md sections 1 and 2). CMISS and Gmsh
+   * meshes carry neither fibre directions nor compartments: these entries give them.
+   *
+   * Relative paths (Mesh file) resolve against the current working directory: the scenario files
+   * are written to be run from the project root.
+   */
+  struct AnatomyParameters
+  {
+    /// Mesh file (.ipnode/.ipelem or .msh); empty: the built-in template.
+    std::string mesh_file;
+    /// Element numbers of the muscle (with fibres); empty list: every element. Others are passive.
+    std::vector<unsigned int> muscle_elements;
+    bool all_muscle = true;
+    /// Fibre direction for all muscle elements, unless listed in fibre_directions.
+    FibreDirectionEntry fibre_direction;
+    ElementAssignments<FibreDirectionEntry> fibre_directions;
+    /// Compartments (name, element numbers); empty: one compartment "muscle".
+    std::vector<std::pair<std::string, std::vector<unsigned int>>> compartments;
+    /// Attachments; empty: automatic detection (SPEC.md section 1).
+    std::vector<AttachmentEntry> attachments;
+    /// Automatic attachments: faces whose centroid lies within this fraction of the muscle's length
+    /// of the extremes along the principal axis.
+    double attachment_tolerance = 0.05;
+    /// Automatic attachments: largest angle (degrees) between a face's outward normal and the axis.
+    double attachment_max_angle = 45;
+    /// Largest kink (degrees) across which a fibre continues into the next element (SPEC.md section
+    /// 1).
+    double max_kink_angle = 45;
+    /// d (mm), SPEC.md section 2.
+    double fibre_diameter = 2.0;
+    /// h (mm), SPEC.md section 2.
+    double grid_spacing = 0.0625;
+
+    TemplateParameters template_parameters;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    /// Reads the subsection; malformed lists are an InputError naming the entry.
+    void parse_parameters(dealii::ParameterHandler &prm);
+  };
+
+  /**
+   * Parses an element list such as "1-4, 101-108, 1000" into element numbers (ranges inclusive);
+   * InputError naming @p entry on malformed text.
+   */
+  std::vector<unsigned int> parse_element_list(const std::string &text, const std::string &entry);
+
+  /// Parses "xi1", "+xi2", "-xi3" (or "1", "-2", ...); InputError naming @p entry otherwise.
+  FibreDirectionEntry parse_fibre_direction(const std::string &text, const std::string &entry);
+
+  /// Parses a face "-xi1", "+xi1", ..., "+xi3" or a deal.II face number 0..5.
+  unsigned int parse_face(const std::string &text, const std::string &entry);
+} // namespace musculus::anatomy
