@@ -3,9 +3,10 @@ add_library(musculus_app STATIC
   all_parameters.cc
   parameter_file_options.cc
   print_parameters.cc
+  cell.cc
 )
 add_library(musculus::app ALIAS musculus_app)
-musculus_setup_target(musculus_app)
+musculus_setup_target(musculus_app SIMD)
 target_link_libraries(musculus_app musculus::io musculus::cell nlohmann_json::nlohmann_json)
 if(TARGET CLI11::CLI11)
   target_link_libraries(musculus_app CLI11::CLI11)

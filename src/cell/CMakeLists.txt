@@ -1,9 +1,11 @@
 add_library(musculus_cell STATIC
   cell_model.cc
+  hodgkin_huxley_1952.cc
+  integrators.cc
+  shorten_2007.cc
 )
 add_library(musculus::cell ALIAS musculus_cell)
 musculus_setup_target(musculus_cell SIMD)
-target_link_libraries(musculus_cell musculus::io)
-
-# The CellML reader and interpreter (its own target, musculus::cellml).
-add_subdirectory(cellml)
+target_link_libraries(musculus_cell musculus::io
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+  SUNDIALS::sunlinsoldense_shared)

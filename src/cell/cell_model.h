@@ -2,13 +2,15 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include <memory>
 #include <string>
 #include <vector>
 
 namespace musculus::cell
 {
-  /// A SIMD batch of doubles, one lane per fibre node; its width is that of the machine the cell and
-  /// fiber libraries are built for (both are built with the same flags, see musculus_setup_target).
+  /// A SIMD batch of doubles, one lane per fibre node; its width is that of the machine the cell
+  /// and fiber libraries are built for (both are built with the same flags, see
+  /// musculus_setup_target).
   using Batch = xsimd::batch<double>;
 
   /// Name, unit and CellML component of a state variable or parameter, as in the CellML files.
@@ -19,26 +21,30 @@ namespace musculus::cell
     std::string component;
   };
 
-  /// The model's own stimulus current (I_HH in Shorten 2007): single-cell checks only (SPEC.md section 4).
+  /// The model's own stimulus current (I_HH in Shorten 2007): single-cell checks only (SPEC.md
+  /// section 4).
   enum class OwnStimulus
   {
-    none,     ///< disabled, as inside a fibre
-    single,   ///< one pulse at t = 0 (the first pulse of the published protocol)
-    periodic  ///< the published protocol
+    none,    ///< disabled, as inside a fibre
+    single,  ///< one pulse at t = 0 (the first pulse of the published protocol)
+    periodic ///< the published protocol
   };
 
   /**
-   * A cell model: a system of ODEs dy/dt = f(t, y; p) for one membrane patch, plus an applied current.
+   * A cell model: a system of ODEs dy/dt = f(t, y; p) for one membrane patch, plus an applied
+   * current.
    *
-   * Conventions: the model keeps its own units (CellML units: ms, mV, uA/cm^2, uF/cm^2, uM); @p i_app is
-   * an applied current density in uA/cm^2, depolarizing when positive, entering the membrane-potential
-   * equation as + i_app / C_m. Units are converted at the cable's interface, in one place.
+   * Conventions: the model keeps its own units (CellML units: ms, mV, uA/cm^2, uF/cm^2, uM); @p
+   * i_app is an applied current density in uA/cm^2, depolarizing when positive, entering the
+   * membrane-potential equation as + i_app / C_m. Units are converted at the cable's interface, in
+   * one place.
    *
-   * The right-hand side exists for one cell (double) and for a SIMD batch of cells in structure-of-arrays
-   * layout (y[s] holds state s of Batch::size cells); both come from one kernel written over a scalar
-   * type. For Rush–Larsen-type integrators, the batched version can also return, for every state, the
-   * coefficient a_s = d f_s / d y_s of the states listed in rush_larsen_states() (gating variables,
-   * f_s = a_s y_s + b_s with a_s independent of y_s); it is zero for the others.
+   * The right-hand side exists for one cell (double) and for a SIMD batch of cells in
+   * structure-of-arrays layout (y[s] holds state s of Batch::size cells); both come from one kernel
+   * written over a scalar type. For Rush–Larsen-type integrators, the batched version can also
+   * return, for every state, the coefficient a_s = d f_s / d y_s of the states listed in
+   * rush_larsen_states() (gating variables, f_s = a_s y_s + b_s with a_s independent of y_s); it is
+   * zero for the others.
    */
   class CellModel
   {
@@ -70,20 +76,37 @@ namespace musculus::cell
 
     /// The model's own stimulus (default: none).
     virtual void set_own_stimulus(const OwnStimulus stimulus) { own_stimulus = stimulus; }
-    OwnStimulus  get_own_stimulus() const { return own_stimulus; }
+    OwnStimulus get_own_stimulus() const { return own_stimulus; }
 
-    /// f(t, y) for one cell, with applied current @p i_app (uA/cm^2).
+    /// The own stimulus current at time @p t (uA/cm^2, depolarizing when positive; 0 when none).
+    /// rhs() and rhs_batch() add it to i_app.
+    virtual double own_stimulus_current(double t) const { return 0.0; }
+    /**
+     * The times in (@p t_begin, @p t_end) at which the own stimulus switches on or off, sorted. An
+     * integrator must stop at each of them (a pulse is 0.5 ms; stepping over it misses it).
+     */
+    virtual std::vector<double> own_stimulus_edges(double t_begin, double t_end) const
+    {
+      return {};
+    }
+
+    /// A copy of this model with its parameters and own stimulus (for per-thread or per-type
+    /// copies).
+    virtual std::unique_ptr<CellModel> clone() const = 0;
+
+    /// f(t, y) for one cell, with applied current @p i_app (uA/cm^2) plus the own stimulus at @p t.
     virtual void rhs(double t, const double *y, double i_app, double *dydt) const = 0;
 
     /// f(t, y) for a batch of cells (structure of arrays, y[s] = state s of every lane).
     /// If @p a is not null, it receives the Rush–Larsen coefficients (see the class comment).
-    virtual void rhs_batch(double       t,
+    virtual void rhs_batch(double t,
                            const Batch *y,
                            const Batch &i_app,
-                           Batch       *dydt,
-                           Batch       *a = nullptr) const = 0;
+                           Batch *dydt,
+                           Batch *a = nullptr) const = 0;
 
-    /// States integrated exponentially by Rush–Larsen schemes (gating variables); others explicitly.
+    /// States integrated exponentially by Rush–Larsen schemes (gating variables); others
+    /// explicitly.
     virtual std::vector<bool> rush_larsen_states() const
     {
       return std::vector<bool>(n_states(), false);
@@ -92,4 +115,13 @@ namespace musculus::cell
   protected:
     OwnStimulus own_stimulus = OwnStimulus::none;
   };
+
+  /// The names make_cell_model() accepts: "shorten-fast", "shorten-slow", "hodgkin-huxley".
+  std::vector<std::string> cell_model_names();
+
+  /**
+   * A new cell model by name (see cell_model_names()), with its published parameters and the own
+   * stimulus none. Throws InputError listing the valid names for an unknown name.
+   */
+  std::unique_ptr<CellModel> make_cell_model(const std::string &name);
 } // namespace musculus::cell

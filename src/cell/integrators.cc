@@ -1,0 +1,414 @@
+#include "cell/integrators.h"
+
+#include "io/input_error.h"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace musculus::cell
+{
+  std::string to_string(const FastScheme scheme)
+  {
+    return scheme == FastScheme::rush_larsen_euler ? "rush-larsen-euler" : "rush-larsen-heun";
+  }
+
+  FastScheme fast_scheme_from_string(const std::string &scheme_name)
+  {
+    if (scheme_name == "rush-larsen-euler")
+      return FastScheme::rush_larsen_euler;
+    if (scheme_name == "rush-larsen-heun")
+      return FastScheme::rush_larsen_heun;
+    throw InputError("unknown fast cell integrator '" + scheme_name +
+                     "' (valid: rush-larsen-heun, rush-larsen-euler)");
+  }
+
+  namespace
+  {
+    /**
+     * \f$ \varphi(z) = (e^z - 1)/z \f$, so that the exact solution of y' = a y + b over dt is
+     * \f$ y + dt\, \varphi(a\,dt)\, (a y + b) \f$ (Rush–Larsen). \f$ \varphi(0) = 1 \f$.
+     */
+    inline Batch phi(const Batch &z)
+    {
+      return xsimd::select(xsimd::abs(z) < Batch(1e-8), Batch(1.0) + 0.5 * z, xsimd::expm1(z) / z);
+    }
+
+    /**
+     * Scratch of one batched step: stage values of every state (structure of arrays, one Batch per
+     * state). Owned by one call of fast_step() or by one RushLarsenIntegrator::advance().
+     */
+    struct StepWorkspace
+    {
+      explicit StepWorkspace(const CellModel &model)
+          : n_states(model.n_states())
+          , rush_larsen(model.rush_larsen_states())
+          , y0(n_states)
+          , y1(n_states)
+          , f0(n_states)
+          , f1(n_states)
+          , a0(n_states)
+          , a1(n_states)
+      {
+      }
+
+      unsigned int n_states;
+      std::vector<bool> rush_larsen;
+      std::vector<Batch> y0, y1, f0, f1, a0, a1;
+    };
+
+    /// One fast step of the cells in the lanes of ws.y0; the result is left in ws.y1.
+    void batch_step(const CellModel &model,
+                    const double t,
+                    const double dt,
+                    const Batch &i_app,
+                    const FastScheme scheme,
+                    StepWorkspace &ws)
+    {
+      const unsigned int n = ws.n_states;
+      model.rhs_batch(t, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
+      // Predictor (and the whole step of the Euler variant): exponential for the Rush–Larsen
+      // states, forward Euler for the others.
+      for (unsigned int s = 0; s < n; ++s)
+        ws.y1[s] = ws.rush_larsen[s] ? ws.y0[s] + dt * phi(ws.a0[s] * dt) * ws.f0[s]
+                                     : ws.y0[s] + dt * ws.f0[s];
+      if (scheme == FastScheme::rush_larsen_euler)
+        return;
+
+      // Corrector (Heun): the trapezoidal average of the two slopes; for Rush–Larsen states the
+      // average of the two linearizations y' = a_k y + b_k (b_k = f_k - a_k y_k), solved exactly,
+      // which is second order and reduces to Heun's rule as a -> 0.
+      model.rhs_batch(t + dt, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
+      for (unsigned int s = 0; s < n; ++s)
+        if (ws.rush_larsen[s])
+          {
+            const Batch a_mean = 0.5 * (ws.a0[s] + ws.a1[s]);
+            const Batch slope =
+              0.5 * (ws.f0[s] + ws.f1[s]) + 0.5 * ws.a1[s] * (ws.y0[s] - ws.y1[s]);
+            ws.y1[s] = ws.y0[s] + dt * phi(a_mean * dt) * slope;
+          }
+        else
+          ws.y1[s] = ws.y0[s] + (0.5 * dt) * (ws.f0[s] + ws.f1[s]);
+    }
+  } // namespace
+
+  void fast_step(const CellModel &model,
+                 const double t,
+                 const double dt,
+                 const std::size_t n_nodes,
+                 const std::size_t stride,
+                 double *states,
+                 const double *i_app,
+                 const FastScheme scheme)
+  {
+    constexpr std::size_t width = Batch::size;
+    StepWorkspace ws(model);
+    const unsigned int n = ws.n_states;
+
+    for (std::size_t begin = 0; begin < n_nodes; begin += width)
+      {
+        const std::size_t n_lanes = std::min(width, n_nodes - begin);
+        Batch current(0.0);
+        if (n_lanes == width)
+          {
+            for (unsigned int s = 0; s < n; ++s)
+              ws.y0[s] = Batch::load_unaligned(states + s * stride + begin);
+            if (i_app != nullptr)
+              current = Batch::load_unaligned(i_app + begin);
+          }
+        else
+          {
+            // Remainder: fill the unused lanes with copies of the last node (valid states, so no
+            // spurious NaN or overflow), compute, and store only the valid lanes.
+            alignas(64) double lane[width];
+            for (unsigned int s = 0; s < n; ++s)
+              {
+                for (std::size_t l = 0; l < width; ++l)
+                  lane[l] = states[s * stride + begin + std::min(l, n_lanes - 1)];
+                ws.y0[s] = Batch::load_aligned(lane);
+              }
+            if (i_app != nullptr)
+              {
+                for (std::size_t l = 0; l < width; ++l)
+                  lane[l] = i_app[begin + std::min(l, n_lanes - 1)];
+                current = Batch::load_aligned(lane);
+              }
+          }
+
+        batch_step(model, t, dt, current, scheme, ws);
+
+        if (n_lanes == width)
+          for (unsigned int s = 0; s < n; ++s)
+            ws.y1[s].store_unaligned(states + s * stride + begin);
+        else
+          {
+            alignas(64) double lane[width];
+            for (unsigned int s = 0; s < n; ++s)
+              {
+                ws.y1[s].store_aligned(lane);
+                for (std::size_t l = 0; l < n_lanes; ++l)
+                  states[s * stride + begin + l] = lane[l];
+              }
+          }
+      }
+  }
+
+  // ---- RushLarsenIntegrator
+  // --------------------------------------------------------------------------
+
+  RushLarsenIntegrator::RushLarsenIntegrator(const double dt, const FastScheme scheme)
+      : dt(dt)
+      , scheme(scheme)
+  {
+    if (!(dt > 0.0) || !std::isfinite(dt))
+      throw InputError("the step of the fast cell integrator must be positive (got " +
+                       std::to_string(dt) + " ms)");
+  }
+
+  void RushLarsenIntegrator::advance(const CellModel &model,
+                                     const double t_begin,
+                                     const double t_end,
+                                     const double i_app,
+                                     std::vector<double> &y)
+  {
+    // Segments between own-stimulus edges, each covered by equal steps of at most dt (so that the
+    // steps land exactly on the edges and on t_end).
+    std::vector<double> stops = model.own_stimulus_edges(t_begin, t_end);
+    stops.push_back(t_end);
+    double t = t_begin;
+    for (const double stop : stops)
+      {
+        const double length = stop - t;
+        if (length <= 0.0)
+          continue;
+        const long n_steps = std::max(1L, static_cast<long>(std::ceil(length / dt - 1e-9)));
+        const double h     = length / n_steps;
+        for (long k = 0; k < n_steps; ++k)
+          {
+            // One cell in every lane: the same kernel as fast_step().
+            fast_step(model, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
+            ++steps;
+          }
+        t = stop;
+      }
+    for (const double v : y)
+      if (!std::isfinite(v))
+        {
+          std::ostringstream message;
+          message << "fast cell integrator (" << name() << ", dt = " << dt
+                  << " ms) produced a non-finite "
+                  << "state by t = " << t_end << " ms: the step is too large for model '"
+                  << model.name() << "'";
+          throw SolverError(message.str());
+        }
+  }
+
+  // ---- CvodeIntegrator
+  // -------------------------------------------------------------------------------
+
+  struct CvodeIntegrator::Implementation
+  {
+    CvodeOptions options;
+    SUNContext context     = nullptr;
+    void *memory           = nullptr;
+    N_Vector y             = nullptr;
+    SUNMatrix matrix       = nullptr;
+    SUNLinearSolver solver = nullptr;
+
+    // What CVODE's history belongs to: continuing from here needs no restart.
+    const CellModel *model = nullptr;
+    unsigned int n         = 0;
+    double t               = 0.0;
+    double i_app           = 0.0;
+    std::vector<double> y_last;
+    long previous_steps = 0, previous_rhs = 0;
+
+    static int rhs(const double t, N_Vector y, N_Vector ydot, void *user_data)
+    {
+      const auto *self = static_cast<const Implementation *>(user_data);
+      self->model->rhs(t, N_VGetArrayPointer(y), self->i_app, N_VGetArrayPointer(ydot));
+      return 0;
+    }
+
+    void free_solver()
+    {
+      if (memory != nullptr)
+        {
+          long steps = 0, evaluations = 0, jacobian_evaluations = 0;
+          CVodeGetNumSteps(memory, &steps);
+          CVodeGetNumRhsEvals(memory, &evaluations);
+          CVodeGetNumLinRhsEvals(memory, &jacobian_evaluations);
+          previous_steps += steps;
+          previous_rhs += evaluations + jacobian_evaluations;
+          CVodeFree(&memory);
+        }
+      if (solver != nullptr)
+        SUNLinSolFree(solver);
+      if (matrix != nullptr)
+        SUNMatDestroy(matrix);
+      if (y != nullptr)
+        N_VDestroy(y);
+      memory = nullptr;
+      solver = nullptr;
+      matrix = nullptr;
+      y      = nullptr;
+    }
+
+    void check(const int flag, const char *call) const
+    {
+      if (flag < 0)
+        throw SolverError(std::string("CVODE: ") + call + " failed with flag " +
+                          std::to_string(flag) + " (" + CVodeGetReturnFlagName(flag) + ")");
+    }
+
+    /// (Re)starts CVODE at (t0, y0).
+    void start(const CellModel &cell, const double t0, const std::vector<double> &y0)
+    {
+      if (memory == nullptr || n != y0.size())
+        {
+          free_solver();
+          n      = static_cast<unsigned int>(y0.size());
+          y      = N_VNew_Serial(n, context);
+          memory = CVodeCreate(CV_BDF, context);
+          std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y));
+          check(CVodeInit(memory, &Implementation::rhs, t0, y), "CVodeInit");
+          check(CVodeSStolerances(memory, options.relative_tolerance, options.absolute_tolerance),
+                "CVodeSStolerances");
+          matrix = SUNDenseMatrix(n, n, context);
+          solver = SUNLinSol_Dense(y, matrix, context);
+          check(CVodeSetLinearSolver(memory, solver, matrix), "CVodeSetLinearSolver");
+          check(CVodeSetUserData(memory, this), "CVodeSetUserData");
+          check(CVodeSetMaxNumSteps(memory, options.max_steps_per_call), "CVodeSetMaxNumSteps");
+          if (options.max_step > 0.0)
+            check(CVodeSetMaxStep(memory, options.max_step), "CVodeSetMaxStep");
+        }
+      else
+        {
+          std::copy(y0.begin(), y0.end(), N_VGetArrayPointer(y));
+          check(CVodeReInit(memory, t0, y), "CVodeReInit");
+        }
+      model = &cell;
+      t     = t0;
+    }
+  };
+
+  CvodeIntegrator::CvodeIntegrator(const CvodeOptions &options)
+      : impl(std::make_unique<Implementation>())
+  {
+    impl->options = options;
+    if (SUNContext_Create(nullptr, &impl->context) != 0)
+      throw SolverError("CVODE: SUNContext_Create failed");
+  }
+
+  CvodeIntegrator::~CvodeIntegrator()
+  {
+    impl->free_solver();
+    SUNContext_Free(&impl->context);
+  }
+
+  long CvodeIntegrator::n_steps() const
+  {
+    long steps = 0;
+    if (impl->memory != nullptr)
+      CVodeGetNumSteps(impl->memory, &steps);
+    return impl->previous_steps + steps;
+  }
+
+  long CvodeIntegrator::n_rhs_evaluations() const
+  {
+    long evaluations = 0, jacobian_evaluations = 0;
+    if (impl->memory != nullptr)
+      {
+        CVodeGetNumRhsEvals(impl->memory, &evaluations);
+        CVodeGetNumLinRhsEvals(impl->memory, &jacobian_evaluations);
+      }
+    return impl->previous_rhs + evaluations + jacobian_evaluations;
+  }
+
+  void CvodeIntegrator::advance(const CellModel &model,
+                                const double t_begin,
+                                const double t_end,
+                                const double i_app,
+                                std::vector<double> &y)
+  {
+    if (t_end <= t_begin)
+      return;
+    Implementation &s = *impl;
+    // Continue the history only if this call picks up exactly where the last one ended.
+    const bool continues = s.memory != nullptr && s.model == &model && s.t == t_begin &&
+                           s.i_app == i_app && s.y_last == y;
+    s.i_app = i_app;
+    if (!continues)
+      s.start(model, t_begin, y);
+
+    std::vector<double> stops = model.own_stimulus_edges(t_begin, t_end);
+    stops.push_back(t_end);
+    for (std::size_t k = 0; k < stops.size(); ++k)
+      {
+        const double stop = stops[k];
+        // The right-hand side jumps at an edge: restart there, so that no step straddles it.
+        if (k > 0)
+          s.start(model,
+                  s.t,
+                  std::vector<double>(N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.y) + s.n));
+        s.check(CVodeSetStopTime(s.memory, stop), "CVodeSetStopTime");
+        double t_reached = s.t;
+        const int flag   = CVode(s.memory, stop, s.y, &t_reached, CV_NORMAL);
+        if (flag < 0)
+          {
+            std::ostringstream message;
+            message << "CVODE failed at t = " << t_reached << " ms integrating model '"
+                    << model.name() << "' towards t = " << stop
+                    << " ms: " << CVodeGetReturnFlagName(flag);
+            throw SolverError(message.str());
+          }
+        s.t = stop;
+      }
+    std::copy(N_VGetArrayPointer(s.y), N_VGetArrayPointer(s.y) + s.n, y.begin());
+    s.y_last = y;
+  }
+
+  // ---- factory and relaxation
+  // ------------------------------------------------------------------------
+
+  std::vector<std::string> cell_integrator_names()
+  {
+    return {"cvode", "rush-larsen-heun", "rush-larsen-euler"};
+  }
+
+  std::unique_ptr<CellIntegrator> make_cell_integrator(const std::string &integrator_name,
+                                                       const double dt,
+                                                       const CvodeOptions &options)
+  {
+    if (integrator_name == "cvode")
+      return std::make_unique<CvodeIntegrator>(options);
+    if (integrator_name == "rush-larsen-heun" || integrator_name == "rush-larsen-euler")
+      return std::make_unique<RushLarsenIntegrator>(dt, fast_scheme_from_string(integrator_name));
+    throw InputError("unknown cell integrator '" + integrator_name +
+                     "' (valid: cvode, rush-larsen-heun, rush-larsen-euler)");
+  }
+
+  std::vector<double> relaxed_initial_state(const CellModel &model, const double relaxation_time)
+  {
+    if (!(relaxation_time >= 0.0) || !std::isfinite(relaxation_time))
+      throw InputError("the relaxation time must be a non-negative number of ms (got " +
+                       std::to_string(relaxation_time) + ")");
+    std::vector<double> y = model.initial_state();
+    if (relaxation_time == 0.0)
+      return y;
+    const auto quiet = model.clone();
+    quiet->set_own_stimulus(OwnStimulus::none);
+    CvodeOptions options;
+    options.relative_tolerance = 1e-10;
+    options.absolute_tolerance = 1e-12;
+    CvodeIntegrator cvode(options);
+    cvode.advance(*quiet, 0.0, relaxation_time, 0.0, y);
+    return y;
+  }
+} // namespace musculus::cell

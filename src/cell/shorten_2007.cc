@@ -1,0 +1,760 @@
+#include "cell/shorten_2007.h"
+
+#include "cell/scalar_math.h"
+#include "io/input_error.h"
+
+#include <cmath>
+
+namespace musculus::cell
+{
+  template <typename Number>
+  void shorten_2007_rhs(const ShortenParameters &prm,
+                        const Number *y,
+                        const Number &i_app,
+                        Number *dydt,
+                        Number *a)
+  {
+    using math::exp;
+    using math::log;
+    using St = ShortenState;
+
+    // The states, by their CellML names.
+    const Number &vS = y[St::vS], &vT = y[St::vT];
+    const Number &K_t = y[St::K_t], &K_i = y[St::K_i], &K_e = y[St::K_e];
+    const Number &Na_i = y[St::Na_i], &Na_t = y[St::Na_t], &Na_e = y[St::Na_e];
+    const Number &n = y[St::n], &h_K = y[St::h_K], &m = y[St::m], &h = y[St::h], &S = y[St::S];
+    const Number &n_t = y[St::n_t], &h_K_t = y[St::h_K_t];
+    const Number &m_t = y[St::m_t], &h_t = y[St::h_t], &S_t = y[St::S_t];
+    const Number &O_0 = y[St::O_0], &O_1 = y[St::O_1], &O_2 = y[St::O_2], &O_3 = y[St::O_3],
+                 &O_4 = y[St::O_4];
+    const Number &C_0 = y[St::C_0], &C_1 = y[St::C_1], &C_2 = y[St::C_2], &C_3 = y[St::C_3],
+                 &C_4  = y[St::C_4];
+    const Number &Ca_1 = y[St::Ca_1], &Ca_SR1 = y[St::Ca_SR1], &Ca_2 = y[St::Ca_2],
+                 &Ca_SR2 = y[St::Ca_SR2], &Ca_T_2 = y[St::Ca_T_2];
+    const Number &Ca_P1 = y[St::Ca_P1], &Ca_P2 = y[St::Ca_P2], &Mg_P1 = y[St::Mg_P1],
+                 &Mg_P2  = y[St::Mg_P2];
+    const Number &Ca_Cs1 = y[St::Ca_Cs1], &Ca_Cs2 = y[St::Ca_Cs2];
+    const Number &Ca_ATP1 = y[St::Ca_ATP1], &Ca_ATP2 = y[St::Ca_ATP2];
+    const Number &Mg_ATP1 = y[St::Mg_ATP1], &Mg_ATP2 = y[St::Mg_ATP2];
+    const Number &ATP1 = y[St::ATP1], &ATP2 = y[St::ATP2], &Mg1 = y[St::Mg1], &Mg2 = y[St::Mg2];
+    const Number &Ca_CaT2 = y[St::Ca_CaT2], &D_0 = y[St::D_0], &D_1 = y[St::D_1], &D_2 = y[St::D_2];
+    const Number &A_1 = y[St::A_1], &A_2 = y[St::A_2];
+    const Number &P = y[St::P], &P_SR = y[St::P_SR], &P_C_SR = y[St::P_C_SR];
+
+    // ---- wal_environment: Nernst potentials, Cl- distribution, GHK fluxes
+    // --------------------------
+    const double F_over_RT = prm.FF / (prm.RR * prm.TT);
+    const double RT_over_F = prm.RR * prm.TT / prm.FF;
+
+    // The Nernst potentials E_K = (RT/F) ln(K_e/K_i), E_K_t = (RT/F) ln(K_t/K_i) enter only through
+    // exp(+-F E_K / RT) and exp(-del F E_K / RT), so the logarithms are kept instead:
+    // Cl_i = 156.5 / (5 + exp(-F E_K / RT)) with exp(-F E_K / RT) = K_i / K_e exactly.
+    const Number log_K_e_over_K_i = log(K_e / K_i);
+    const Number log_K_t_over_K_i = log(K_t / K_i);
+    const Number Cl_i             = 156.5 / (5.0 + K_i / K_e);
+    const Number Cl_o             = 156.5 - 5.0 * Cl_i;
+    const Number Cl_i_t           = 156.5 / (5.0 + K_i / K_t);
+    const Number Cl_o_t           = 156.5 - 5.0 * Cl_i_t;
+
+    // z = -F v / RT for the cation fluxes J_K, J_Na; the Cl- flux has +F v / RT.
+    const Number z_S     = -F_over_RT * vS;
+    const Number z_T     = -F_over_RT * vT;
+    const Number exp_z_S = exp(z_S);
+    const Number exp_z_T = exp(z_T);
+    const Number J_K     = math::ghk_flux(vS, K_i, K_e, z_S, exp_z_S, -RT_over_F);
+    const Number J_K_t   = math::ghk_flux(vT, K_i, K_t, z_T, exp_z_T, -RT_over_F);
+    const Number J_Na    = math::ghk_flux(vS, Na_i, Na_e, z_S, exp_z_S, -RT_over_F);
+    const Number J_Na_t  = math::ghk_flux(vT, Na_i, Na_t, z_T, exp_z_T, -RT_over_F);
+    const Number J_Cl    = math::ghk_flux(vS, Cl_i, Cl_o, -z_S, 1.0 / exp_z_S, RT_over_F);
+    const Number J_Cl_t  = math::ghk_flux(vT, Cl_i_t, Cl_o_t, -z_T, 1.0 / exp_z_T, RT_over_F);
+
+    // ---- sarco_Cl_channel
+    // ----------------------------------------------------------------------------
+    const Number a_Cl   = 1.0 / (1.0 + exp((vS - prm.V_a) / prm.A_a));
+    const Number a_Cl_2 = a_Cl * a_Cl;
+    const Number g_Cl   = prm.g_Cl_bar * (a_Cl_2 * a_Cl_2);
+    const Number I_Cl   = g_Cl * (J_Cl / 45.0);
+
+    // ---- sarco_IR_channel (inward rectifier)
+    // ------------------------------------------------------- K_R = K_e exp(-del E_K F / RT) = K_e
+    // exp(-del ln(K_e / K_i))
+    const Number K_R      = K_e * exp(-prm.del * log_K_e_over_K_i);
+    const Number K_R_2    = K_R * K_R;
+    const Number g_IR_bar = prm.G_K * (K_R_2 / (prm.K_K + K_R_2));
+    const double S_i_2    = prm.S_i * prm.S_i;
+    const Number y_IR     = 1.0 - 1.0 / (1.0 + (prm.K_S * (1.0 + K_R_2 / prm.K_K)) /
+                                             (S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vS)));
+    const Number g_IR     = g_IR_bar * y_IR;
+    const Number I_IR     = g_IR * math::heaviside(J_K) * (J_K / 50.0);
+
+    // ---- sarco_DR_channel (delayed rectifier)
+    // ------------------------------------------------------
+    const Number alpha_n = prm.alpha_n_bar * math::linoid(vS - prm.V_n, prm.K_alpha_n);
+    const Number beta_n  = prm.beta_n_bar * exp(-(vS - prm.V_n) / prm.K_beta_n);
+    const Number h_K_inf = 1.0 / (1.0 + exp((vS - prm.V_h_K_inf) / prm.A_h_K_inf));
+    const Number tau_h_K = 1000.0 * exp(-(vS + 40.0) / 25.75);
+    const Number n_2     = n * n;
+    const Number g_DR    = prm.g_K_bar * (n_2 * n_2) * h_K;
+    const Number I_DR    = g_DR * (J_K / 50.0);
+
+    // ---- sarco_Na_channel
+    // --------------------------------------------------------------------------
+    const Number alpha_h = prm.alpha_h_bar * exp(-(vS - prm.V_h) / prm.K_alpha_h);
+    const Number beta_h  = prm.beta_h_bar / (1.0 + exp(-(vS - prm.V_h) / prm.K_beta_h));
+    const Number alpha_m = prm.alpha_m_bar * math::linoid(vS - prm.V_m, prm.K_alpha_m);
+    const Number beta_m  = prm.beta_m_bar * exp(-(vS - prm.V_m) / prm.K_beta_m);
+    const Number S_inf   = 1.0 / (1.0 + exp((vS - prm.V_S_inf) / prm.A_S_inf));
+    const Number u_S     = (vS + prm.V_tau) / 100.0;
+    const Number tau_S   = 8571.0 / (0.2 + 5.65 * (u_S * u_S));
+    const Number g_Na    = prm.g_Na_bar * (m * m * m) * h * S;
+    const Number I_Na    = g_Na * (J_Na / 75.0);
+
+    // ---- sarco_NaK_channel (Na+/K+ pump)
+    // -------------------------------------------------------------
+    const Number sig     = (1.0 / 7.0) * (exp(Na_e / 67.3) - 1.0);
+    const Number f1      = 1.0 / (1.0 + 0.12 * exp(-0.1 * F_over_RT * vS) + 0.04 * sig * exp_z_S);
+    const Number pump_K  = 1.0 + prm.K_m_K / K_e;
+    const Number pump_Na = 1.0 + prm.K_m_Na / Na_i;
+    const Number I_NaK_bar =
+      prm.FF * (prm.J_NaK_bar / ((pump_K * pump_K) * (pump_Na * pump_Na * pump_Na)));
+    const Number I_NaK = I_NaK_bar * f1;
+
+    // ---- t_Cl_channel
+    // --------------------------------------------------------------------------------
+    const Number a_t    = 1.0 / (1.0 + exp((vT - prm.V_a) / prm.A_a));
+    const Number a_t_2  = a_t * a_t;
+    const Number g_Cl_t = prm.g_Cl_bar * (a_t_2 * a_t_2);
+    const Number I_Cl_t = prm.eta_Cl * g_Cl_t * (J_Cl_t / 45.0);
+
+    // ---- t_IR_channel (no rectification factor here, unlike the sarcolemma: as in the CellML
+    // file) ---
+    const Number K_R_t      = K_t * exp(-prm.del * log_K_t_over_K_i);
+    const Number K_R_t_2    = K_R_t * K_R_t;
+    const Number g_IR_bar_t = prm.G_K * (K_R_t_2 / (prm.K_K + K_R_t_2));
+    const Number y_t        = 1.0 - 1.0 / (1.0 + (prm.K_S * (1.0 + K_R_t_2 / prm.K_K)) /
+                                            (S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vT)));
+    const Number g_IR_t     = g_IR_bar_t * y_t;
+    const Number I_IR_t     = prm.eta_IR * g_IR_t * (J_K_t / 50.0);
+
+    // ---- t_DR_channel (the CellML file has tau_h_K_t = 1 ms * exp(...), 1000 times the
+    // sarcolemma's
+    //      1000 ms * exp(...); kept as published)
+    //      --------------------------------------------------------
+    const Number alpha_n_t = prm.alpha_n_bar * math::linoid(vT - prm.V_n, prm.K_alpha_n);
+    const Number beta_n_t  = prm.beta_n_bar * exp(-(vT - prm.V_n) / prm.K_beta_n);
+    const Number h_K_inf_t = 1.0 / (1.0 + exp((vT - prm.V_h_K_inf) / prm.A_h_K_inf));
+    const Number tau_h_K_t = 1.0 * exp(-(vT + 40.0) / 25.75);
+    const Number n_t_2     = n_t * n_t;
+    const Number g_DR_t    = prm.g_K_bar * (n_t_2 * n_t_2) * h_K_t;
+    const Number I_DR_t    = prm.eta_DR * g_DR_t * (J_K_t / 50.0);
+
+    // ---- t_Na_channel
+    // --------------------------------------------------------------------------------
+    const Number alpha_h_t = prm.alpha_h_bar * exp(-(vT - prm.V_h) / prm.K_alpha_h);
+    const Number beta_h_t  = prm.beta_h_bar / (1.0 + exp(-(vT - prm.V_h) / prm.K_beta_h));
+    const Number alpha_m_t = prm.alpha_m_bar * math::linoid(vT - prm.V_m, prm.K_alpha_m);
+    const Number beta_m_t  = prm.beta_m_bar * exp(-(vT - prm.V_m) / prm.K_beta_m);
+    const Number S_inf_t   = 1.0 / (1.0 + exp((vT - prm.V_S_inf) / prm.A_S_inf));
+    const Number u_S_t     = (vT + prm.V_tau) / 100.0;
+    const Number tau_S_t   = 8571.0 / (0.2 + 5.65 * (u_S_t * u_S_t));
+    const Number g_Na_t    = prm.g_Na_bar * (m_t * m_t * m_t) * h_t * S_t;
+    const Number I_Na_t    = prm.eta_Na * g_Na_t * (J_Na_t / 75.0);
+
+    // ---- t_NaK_channel
+    // -------------------------------------------------------------------------------
+    const Number sig_t = (1.0 / 7.0) * (exp(Na_t / 67.3) - 1.0);
+    const Number f1_t  = 1.0 / (1.0 + 0.12 * exp(-0.1 * F_over_RT * vT) + 0.04 * sig_t * exp_z_T);
+    const Number pump_K_t = 1.0 + prm.K_m_K / K_t;
+    const Number I_NaK_bar_t =
+      prm.FF * (prm.J_NaK_bar / ((pump_K_t * pump_K_t) * (pump_Na * pump_Na * pump_Na)));
+    const Number I_NaK_t = prm.eta_NaK * I_NaK_bar_t * f1_t;
+
+    // ---- wal_environment: membrane potentials
+    // ---------------------------------------------------------- I_T: current from the sarcolemma
+    // into the T-tubule through the access resistance R_a (the factor 1000 converts mV / (Ohm cm^2)
+    // to uA/cm^2). i_app replaces -I_HH in I_ionic_s.
+    const Number I_T       = 1000.0 * ((vS - vT) / prm.R_a);
+    const Number I_ionic_s = I_Cl + I_IR + I_DR + I_Na + I_NaK - i_app;
+    const Number I_ionic_t = I_Cl_t + I_IR_t + I_DR_t + I_Na_t + I_NaK_t;
+    dydt[St::vS]           = -((I_ionic_s + I_T) / prm.C_m);
+    dydt[St::vT]           = -((I_ionic_t - I_T / prm.gam) / prm.C_m);
+
+    // ---- wal_environment: K+ and Na+ in the cytosol (i), T-tubule (t) and interstitium (e)
+    // -------------
+    const double F_tsi        = 1000.0 * prm.FF * prm.tsi;
+    const double F_tsi2       = 1000.0 * prm.FF * prm.tsi2;
+    const double F_tsi3       = 1000.0 * prm.FF * prm.tsi3;
+    const Number I_K_t_total  = I_IR_t + I_DR_t + prm.I_K_rest - 2.0 * I_NaK_t;
+    const Number I_K_s_total  = I_IR + I_DR + prm.I_K_rest - 2.0 * I_NaK;
+    const Number I_Na_t_total = I_Na_t + prm.I_Na_rest + 3.0 * I_NaK_t;
+    const Number I_Na_s_total = I_Na + prm.I_Na_rest + 3.0 * I_NaK;
+    dydt[St::K_i]             = -prm.f_T * (I_K_t_total / F_tsi) - I_K_s_total / F_tsi2;
+    dydt[St::K_t]             = I_K_t_total / F_tsi - (K_t - K_e) / prm.tau_K;
+    dydt[St::K_e]             = I_K_s_total / F_tsi3 + (K_t - K_e) / prm.tau_K2;
+    dydt[St::Na_i]            = -prm.f_T * (I_Na_t_total / F_tsi) - I_Na_s_total / F_tsi2;
+    dydt[St::Na_t]            = I_Na_t_total / F_tsi - (Na_t - Na_e) / prm.tau_Na;
+    dydt[St::Na_e]            = I_Na_s_total / F_tsi3 + (Na_t - Na_e) / prm.tau_Na2;
+
+    // ---- gating variables (dy/dt = alpha (1 - y) - beta y, or (y_inf - y) / tau)
+    // ------------------------
+    dydt[St::n]     = alpha_n * (1.0 - n) - beta_n * n;
+    dydt[St::h_K]   = (h_K_inf - h_K) / tau_h_K;
+    dydt[St::m]     = alpha_m * (1.0 - m) - beta_m * m;
+    dydt[St::h]     = alpha_h * (1.0 - h) - beta_h * h;
+    dydt[St::S]     = (S_inf - S) / tau_S;
+    dydt[St::n_t]   = alpha_n_t * (1.0 - n_t) - beta_n_t * n_t;
+    dydt[St::h_K_t] = (h_K_inf_t - h_K_t) / tau_h_K_t;
+    dydt[St::m_t]   = alpha_m_t * (1.0 - m_t) - beta_m_t * m_t;
+    dydt[St::h_t]   = alpha_h_t * (1.0 - h_t) - beta_h_t * h_t;
+    dydt[St::S_t]   = (S_inf_t - S_t) / tau_S_t;
+
+    // ---- sternrios: Rios–Stern DHPR/RyR gating, driven by the T-tubule potential vT
+    // -------------------
+    const double f = prm.f, f_2 = f * f, f_3 = f_2 * f, f_4 = f_3 * f;
+    const double k_L = prm.k_L, k_Lm = prm.k_Lm;
+    const Number exp_C = exp((vT - prm.Vbar) / (8.0 * prm.K));
+    const Number k_C   = 0.5 * prm.alpha1 * exp_C;
+    const Number k_Cm  = 0.5 * prm.alpha1 / exp_C; // = 0.5 alpha1 exp((Vbar - vT) / (8 K))
+    dydt[St::C_0]      = -k_L * C_0 + k_Lm * O_0 - 4.0 * k_C * C_0 + k_Cm * C_1;
+    dydt[St::O_0]      = k_L * C_0 - k_Lm * O_0 - 4.0 * k_C * O_0 / f + f * k_Cm * O_1;
+    dydt[St::C_1]      = 4.0 * k_C * C_0 - k_Cm * C_1 - k_L * C_1 / f + f * k_Lm * O_1 -
+                    3.0 * k_C * C_1 + 2.0 * k_Cm * C_2;
+    dydt[St::O_1] = k_L * C_1 / f - k_Lm * f * O_1 + 4.0 * k_C * O_0 / f - f * k_Cm * O_1 -
+                    3.0 * k_C * O_1 / f + 2.0 * f * k_Cm * O_2;
+    dydt[St::C_2] = 3.0 * k_C * C_1 - 2.0 * k_Cm * C_2 - k_L * C_2 / f_2 + f_2 * k_Lm * O_2 -
+                    2.0 * k_C * C_2 + 3.0 * k_Cm * C_3;
+    dydt[St::O_2] = 3.0 * k_C * O_1 / f - 2.0 * f * k_Cm * O_2 + k_L * C_2 / f_2 -
+                    k_Lm * f_2 * O_2 - 2.0 * k_C * O_2 / f + 3.0 * f * k_Cm * O_3;
+    dydt[St::C_3] = 2.0 * k_C * C_2 - 3.0 * k_Cm * C_3 - k_L * C_3 / f_3 + k_Lm * f_3 * O_3 -
+                    k_C * C_3 + 4.0 * k_Cm * C_4;
+    dydt[St::O_3] = k_L * C_3 / f_3 - k_Lm * f_3 * O_3 + 2.0 * k_C * O_2 / f -
+                    3.0 * k_Cm * f * O_3 - k_C * O_3 / f + 4.0 * f * k_Cm * O_4;
+    dydt[St::C_4] = k_C * C_3 - 4.0 * k_Cm * C_4 - k_L * C_4 / f_4 + k_Lm * f_4 * O_4;
+    dydt[St::O_4] = k_C * O_3 / f - 4.0 * f * k_Cm * O_4 + k_L * C_4 / f_4 - k_Lm * f_4 * O_4;
+
+    // ---- razumova: compartment volumes (um^3)
+    // ----------------------------------------------------------
+    const double cross_section = M_PI * prm.R_R * prm.R_R;
+    const double V_o           = 0.95 * prm.L_x * cross_section;
+    const double V_1           = 0.01 * V_o; // myoplasm near the terminal cisternae
+    const double V_2           = 0.99 * V_o; // bulk myoplasm
+    const double V_SR          = 0.05 * prm.L_x * cross_section;
+    const double V_SR1         = 0.01 * V_SR; // terminal cisternae
+    const double V_SR2         = 0.99 * V_SR; // longitudinal SR
+
+    // ---- razumova: fluxes and binding reactions (uM/ms or uM um^3/ms)
+    // --------------------------------
+    const Number T_0_unclamped = prm.T_tot - Ca_T_2 - Ca_CaT2 - D_0 - D_1 - D_2 - A_1 - A_2;
+    const Number T_0 = prm.clamp_free_troponin ? math::positive_part(T_0_unclamped) : T_0_unclamped;
+
+    const Number O_sum    = O_0 + O_1 + O_2 + O_3 + O_4;
+    const Number release  = prm.i2 * O_sum * (Ca_SR1 - Ca_1); // RyR release into V_1
+    const Number SERCA_1  = prm.nu_SR * (Ca_1 / (Ca_1 + prm.K_SR));
+    const Number SERCA_2  = prm.nu_SR * (Ca_2 / (Ca_2 + prm.K_SR));
+    const Number leak_1   = prm.L_e * (Ca_SR1 - Ca_1);
+    const Number leak_2   = prm.L_e * (Ca_SR2 - Ca_2);
+    const Number Ca_diff  = prm.tau_R * (Ca_1 - Ca_2);
+    const Number SR_diff  = prm.tau_SR_R * (Ca_SR1 - Ca_SR2);
+    const Number parv_Ca1 = prm.k_P_on * Ca_1 * (prm.P_tot - Ca_P1 - Mg_P1) - prm.k_P_off * Ca_P1;
+    const Number parv_Ca2 = prm.k_P_on * Ca_2 * (prm.P_tot - Ca_P2 - Mg_P2) - prm.k_P_off * Ca_P2;
+    const Number parv_Mg1 = prm.k_Mg_on * (prm.P_tot - Ca_P1 - Mg_P1) * Mg1 - prm.k_Mg_off * Mg_P1;
+    const Number parv_Mg2 = prm.k_Mg_on * (prm.P_tot - Ca_P2 - Mg_P2) * Mg2 - prm.k_Mg_off * Mg_P2;
+    const Number cs_1     = prm.k_Cs_on * Ca_SR1 * (prm.Cs_tot - Ca_Cs1) - prm.k_Cs_off * Ca_Cs1;
+    const Number cs_2     = prm.k_Cs_on * Ca_SR2 * (prm.Cs_tot - Ca_Cs2) - prm.k_Cs_off * Ca_Cs2;
+    const Number Ca_ATP_1 = prm.k_CATP_on * Ca_1 * ATP1 - prm.k_CATP_off * Ca_ATP1;
+    const Number Ca_ATP_2 = prm.k_CATP_on * Ca_2 * ATP2 - prm.k_CATP_off * Ca_ATP2;
+    const Number Mg_ATP_1 = prm.k_MATP_on * Mg1 * ATP1 - prm.k_MATP_off * Mg_ATP1;
+    const Number Mg_ATP_2 = prm.k_MATP_on * Mg2 * ATP2 - prm.k_MATP_off * Mg_ATP2;
+    // Troponin: Ca2+ binding to the two regulatory sites, also of the detached crossbridge states
+    // D_0, D_1.
+    const Number trop_T   = prm.k_T_on * Ca_2 * T_0 - prm.k_T_off * Ca_T_2;
+    const Number trop_CaT = prm.k_T_on * Ca_2 * Ca_T_2 - prm.k_T_off * Ca_CaT2;
+    const Number trop_D_0 = prm.k_T_on * Ca_2 * D_0 - prm.k_T_off * D_1;
+    const Number trop_D_1 = prm.k_T_on * Ca_2 * D_1 - prm.k_T_off * D_2;
+    // Ca2+-phosphate precipitation in the SR (P_SR 0.001 Ca_SR2: uM -> mM, then mM^2 against PP).
+    const Number product = P_SR * 0.001 * Ca_SR2;
+    const Number precipitate =
+      prm.A_p * (product - prm.PP) * math::heaviside(product - prm.PP) * 0.001 * P_SR * Ca_SR2 -
+      prm.B_p * P_C_SR * (prm.PP - product) * math::heaviside(prm.PP - product);
+
+    // ---- razumova: Ca2+ (uM)
+    // ---------------------------------------------------------------------------
+    dydt[St::Ca_1] =
+      release / V_1 - SERCA_1 / V_1 + leak_1 / V_1 - Ca_diff / V_1 - parv_Ca1 - Ca_ATP_1;
+    dydt[St::Ca_SR1] = -release / V_SR1 + SERCA_1 / V_SR1 - leak_1 / V_SR1 - SR_diff / V_SR1 - cs_1;
+    dydt[St::Ca_2]   = -SERCA_2 / V_2 + leak_2 / V_2 + Ca_diff / V_2 -
+                     (trop_T + trop_CaT + trop_D_0 + trop_D_1) - parv_Ca2 - Ca_ATP_2;
+    dydt[St::Ca_SR2] =
+      SERCA_2 / V_SR2 - leak_2 / V_SR2 + SR_diff / V_SR2 - cs_2 - 1000.0 * precipitate;
+
+    // ---- razumova: buffers (troponin, parvalbumin, calsequestrin, ATP) and Mg2+
+    // -----------------------
+    dydt[St::Ca_T_2]  = trop_T - trop_CaT - prm.k_0_on * Ca_T_2 + prm.k_0_off * D_1;
+    dydt[St::Ca_P1]   = parv_Ca1;
+    dydt[St::Ca_P2]   = parv_Ca2;
+    dydt[St::Mg_P1]   = parv_Mg1;
+    dydt[St::Mg_P2]   = parv_Mg2;
+    dydt[St::Ca_Cs1]  = cs_1;
+    dydt[St::Ca_Cs2]  = cs_2;
+    dydt[St::Ca_ATP1] = Ca_ATP_1 - prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) / V_1);
+    dydt[St::Ca_ATP2] = Ca_ATP_2 + prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) / V_2);
+    dydt[St::Mg_ATP1] = Mg_ATP_1 - prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) / V_1);
+    dydt[St::Mg_ATP2] = Mg_ATP_2 + prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) / V_2);
+    dydt[St::ATP1]    = -Ca_ATP_1 - Mg_ATP_1 - prm.tau_ATP * ((ATP1 - ATP2) / V_1);
+    dydt[St::ATP2]    = -Ca_ATP_2 - Mg_ATP_2 + prm.tau_ATP * ((ATP1 - ATP2) / V_2);
+    dydt[St::Mg1]     = -parv_Mg1 - Mg_ATP_1 - prm.tau_Mg * ((Mg1 - Mg2) / V_1);
+    dydt[St::Mg2]     = -parv_Mg2 - Mg_ATP_2 + prm.tau_Mg * ((Mg1 - Mg2) / V_2);
+
+    // ---- razumova: crossbridge cycle (D_0, D_1, D_2 detached; A_1 pre-, A_2 post-powerstroke)
+    // ---------
+    dydt[St::Ca_CaT2] = trop_CaT - prm.k_Ca_on * Ca_CaT2 + prm.k_Ca_off * D_2;
+    dydt[St::D_0]     = -trop_D_0 + prm.k_0_on * T_0 - prm.k_0_off * D_0;
+    dydt[St::D_1]     = trop_D_0 + prm.k_0_on * Ca_T_2 - prm.k_0_off * D_1 - trop_D_1;
+    dydt[St::D_2]     = trop_D_1 + prm.k_Ca_on * Ca_CaT2 - prm.k_Ca_off * D_2 - prm.f_o * D_2 +
+                    prm.f_p * A_1 + prm.g_o * A_2;
+    dydt[St::A_1] = prm.f_o * D_2 - prm.f_p * A_1 + prm.h_p * A_2 - prm.h_o * A_1;
+    dydt[St::A_2] = -prm.h_p * A_2 + prm.h_o * A_1 - prm.g_o * A_2;
+
+    // ---- razumova: inorganic phosphate (mM)
+    // ------------------------------------------------------------
+    dydt[St::P] =
+      0.001 * (prm.h_o * A_1 - prm.h_p * A_2) - prm.b_p * P - prm.k_p * ((P - P_SR) / V_2);
+    dydt[St::P_SR]   = prm.k_p * ((P - P_SR) / V_SR2) - precipitate;
+    dydt[St::P_C_SR] = precipitate;
+
+    if (a == nullptr)
+      return;
+
+    // ---- Rush–Larsen coefficients a_s = d f_s / d y_s
+    // --------------------------------------------------
+    for (unsigned int s = 0; s < St::n_states; ++s)
+      a[s] = Number(0.0);
+    a[St::n]     = -(alpha_n + beta_n);
+    a[St::h_K]   = -1.0 / tau_h_K;
+    a[St::m]     = -(alpha_m + beta_m);
+    a[St::h]     = -(alpha_h + beta_h);
+    a[St::S]     = -1.0 / tau_S;
+    a[St::n_t]   = -(alpha_n_t + beta_n_t);
+    a[St::h_K_t] = -1.0 / tau_h_K_t;
+    a[St::m_t]   = -(alpha_m_t + beta_m_t);
+    a[St::h_t]   = -(alpha_h_t + beta_h_t);
+    a[St::S_t]   = -1.0 / tau_S_t;
+    // The Rios–Stern states are linear with rates that depend on vT only; O_i close at k_Lm f^i
+    // (1000/ms for O_0), far too stiff for an explicit step.
+    a[St::C_0] = -k_L - 4.0 * k_C;
+    a[St::O_0] = -k_Lm - 4.0 * k_C / f;
+    a[St::C_1] = -k_Cm - k_L / f - 3.0 * k_C;
+    a[St::O_1] = -k_Lm * f - f * k_Cm - 3.0 * k_C / f;
+    a[St::C_2] = -2.0 * k_Cm - k_L / f_2 - 2.0 * k_C;
+    a[St::O_2] = -2.0 * f * k_Cm - k_Lm * f_2 - 2.0 * k_C / f;
+    a[St::C_3] = -3.0 * k_Cm - k_L / f_3 - k_C;
+    a[St::O_3] = -k_Lm * f_3 - 3.0 * k_Cm * f - k_C / f;
+    a[St::C_4] = -4.0 * k_Cm - k_L / f_4;
+    a[St::O_4] = -4.0 * f * k_Cm - k_Lm * f_4;
+  }
+
+  template void shorten_2007_rhs<double>(const ShortenParameters &,
+                                         const double *,
+                                         const double &,
+                                         double *,
+                                         double *);
+  template void shorten_2007_rhs<Batch>(const ShortenParameters &,
+                                        const Batch *,
+                                        const Batch &,
+                                        Batch *,
+                                        Batch *);
+
+  std::vector<bool> shorten_rush_larsen_states()
+  {
+    using St = ShortenState;
+    std::vector<bool> rl(St::n_states, false);
+    for (const unsigned int s : {St::n,   St::h_K, St::m,   St::h,   St::S,   St::n_t, St::h_K_t,
+                                 St::m_t, St::h_t, St::S_t, St::O_0, St::O_1, St::O_2, St::O_3,
+                                 St::O_4, St::C_0, St::C_1, St::C_2, St::C_3, St::C_4})
+      rl[s] = true;
+    return rl;
+  }
+
+  ShortenParameters ShortenParameters::fast_twitch()
+  {
+    return ShortenParameters();
+  }
+
+  ShortenParameters ShortenParameters::slow_twitch()
+  {
+    // Every value that differs between shorten_slow_twitch_TK_2014_12_08.cellml and the fast-twitch
+    // file (compared variable by variable); the slow file's extra variables (x_0, x_1, x_2, L_S,
+    // zeta, eta, dummy) belong to later extensions and are not part of the model (SPEC.md section
+    // 4).
+    ShortenParameters p;
+    p.C_m                 = 0.58;
+    p.gam                 = 2.79;
+    p.tau_K               = 559;
+    p.tau_Na              = 559;
+    p.f_T                 = 0.00174;
+    p.tau_K2              = 40229.885;
+    p.tau_Na2             = 40229.885;
+    p.I_K_rest            = 0.34;
+    p.I_Na_rest           = -0.43;
+    p.V_S_inf             = -68;
+    p.A_S_inf             = 7.1;
+    p.g_Cl_bar            = 3.275;
+    p.g_K_bar             = 10.8;
+    p.g_Na_bar            = 134;
+    p.G_K                 = 1.85;
+    p.J_NaK_bar           = 0.0001656;
+    p.V_tau               = 70;
+    p.nu_SR               = 2.4375;
+    p.L_e                 = 0.00004;
+    p.L_x                 = 1.0; // "L_S_0" in the slow file
+    p.k_T_on              = 0.0885;
+    p.k_P_on              = 0;
+    p.k_P_off             = 0;
+    p.k_Mg_on             = 0;
+    p.k_Mg_off            = 0;
+    p.f_o                 = 0.5;
+    p.f_p                 = 5;
+    p.h_o                 = 0.08;
+    p.h_p                 = 0.06;
+    p.g_o                 = 0.04;
+    p.b_p                 = 0.00000394;
+    p.i2                  = 60;
+    p.clamp_free_troponin = true;
+    return p;
+  }
+
+  const std::vector<ShortenParameters::Entry> &ShortenParameters::entries()
+  {
+    static const std::vector<Entry> table = {
+      {"C_m", "microF_per_cm2", "wal_environment", &ShortenParameters::C_m},
+      {"gam", "dimensionless", "wal_environment", &ShortenParameters::gam},
+      {"R_a", "ohm_cm2", "wal_environment", &ShortenParameters::R_a},
+      {"tsi", "centi_metre", "wal_environment", &ShortenParameters::tsi},
+      {"tsi2", "centi_metre", "wal_environment", &ShortenParameters::tsi2},
+      {"tsi3", "centi_metre", "wal_environment", &ShortenParameters::tsi3},
+      {"FF", "C_per_mol", "wal_environment", &ShortenParameters::FF},
+      {"tau_K", "millisecond", "wal_environment", &ShortenParameters::tau_K},
+      {"tau_Na", "millisecond", "wal_environment", &ShortenParameters::tau_Na},
+      {"f_T", "dimensionless", "wal_environment", &ShortenParameters::f_T},
+      {"tau_K2", "millisecond", "wal_environment", &ShortenParameters::tau_K2},
+      {"tau_Na2", "millisecond", "wal_environment", &ShortenParameters::tau_Na2},
+      {"I_K_rest", "microA_per_cm2", "wal_environment", &ShortenParameters::I_K_rest},
+      {"I_Na_rest", "microA_per_cm2", "wal_environment", &ShortenParameters::I_Na_rest},
+      {"alpha_h_bar", "per_millisecond", "wal_environment", &ShortenParameters::alpha_h_bar},
+      {"alpha_m_bar",
+       "per_millisecond_per_millivolt",
+       "wal_environment",
+       &ShortenParameters::alpha_m_bar},
+      {"alpha_n_bar",
+       "per_millisecond_per_millivolt",
+       "wal_environment",
+       &ShortenParameters::alpha_n_bar},
+      {"beta_h_bar", "per_millisecond", "wal_environment", &ShortenParameters::beta_h_bar},
+      {"beta_m_bar", "per_millisecond", "wal_environment", &ShortenParameters::beta_m_bar},
+      {"beta_n_bar", "per_millisecond", "wal_environment", &ShortenParameters::beta_n_bar},
+      {"V_m", "millivolt", "wal_environment", &ShortenParameters::V_m},
+      {"V_n", "millivolt", "wal_environment", &ShortenParameters::V_n},
+      {"V_h", "millivolt", "wal_environment", &ShortenParameters::V_h},
+      {"V_a", "millivolt", "wal_environment", &ShortenParameters::V_a},
+      {"V_S_inf", "millivolt", "wal_environment", &ShortenParameters::V_S_inf},
+      {"V_h_K_inf", "millivolt", "wal_environment", &ShortenParameters::V_h_K_inf},
+      {"A_a", "millivolt", "wal_environment", &ShortenParameters::A_a},
+      {"A_S_inf", "millivolt", "wal_environment", &ShortenParameters::A_S_inf},
+      {"A_h_K_inf", "millivolt", "wal_environment", &ShortenParameters::A_h_K_inf},
+      {"K_alpha_h", "millivolt", "wal_environment", &ShortenParameters::K_alpha_h},
+      {"K_beta_h", "millivolt", "wal_environment", &ShortenParameters::K_beta_h},
+      {"K_alpha_m", "millivolt", "wal_environment", &ShortenParameters::K_alpha_m},
+      {"K_alpha_n", "millivolt", "wal_environment", &ShortenParameters::K_alpha_n},
+      {"K_beta_m", "millivolt", "wal_environment", &ShortenParameters::K_beta_m},
+      {"K_beta_n", "millivolt", "wal_environment", &ShortenParameters::K_beta_n},
+      {"RR", "milliJ_per_degreeK_per_mol", "wal_environment", &ShortenParameters::RR},
+      {"TT", "degreeK", "wal_environment", &ShortenParameters::TT},
+      {"g_Cl_bar", "milliS_per_cm2", "wal_environment", &ShortenParameters::g_Cl_bar},
+      {"g_K_bar", "milliS_per_cm2", "wal_environment", &ShortenParameters::g_K_bar},
+      {"g_Na_bar", "milliS_per_cm2", "wal_environment", &ShortenParameters::g_Na_bar},
+      {"G_K", "milliS_per_cm2", "wal_environment", &ShortenParameters::G_K},
+      {"del", "dimensionless", "wal_environment", &ShortenParameters::del},
+      {"K_K", "milliM2", "wal_environment", &ShortenParameters::K_K},
+      {"K_S", "milliM2", "wal_environment", &ShortenParameters::K_S},
+      {"K_m_K", "milliM", "wal_environment", &ShortenParameters::K_m_K},
+      {"K_m_Na", "milliM", "wal_environment", &ShortenParameters::K_m_Na},
+      {"S_i", "milliM", "wal_environment", &ShortenParameters::S_i},
+      {"J_NaK_bar",
+       "micro_mol_per_cm2_per_second",
+       "wal_environment",
+       &ShortenParameters::J_NaK_bar},
+      {"V_tau", "millivolt", "wal_environment", &ShortenParameters::V_tau},
+      {"eta_Cl", "dimensionless", "wal_environment", &ShortenParameters::eta_Cl},
+      {"eta_IR", "dimensionless", "wal_environment", &ShortenParameters::eta_IR},
+      {"eta_DR", "dimensionless", "wal_environment", &ShortenParameters::eta_DR},
+      {"eta_Na", "dimensionless", "wal_environment", &ShortenParameters::eta_Na},
+      {"eta_NaK", "dimensionless", "wal_environment", &ShortenParameters::eta_NaK},
+      {"k_L", "per_millisecond", "sternrios", &ShortenParameters::k_L},
+      {"k_Lm", "per_millisecond", "sternrios", &ShortenParameters::k_Lm},
+      {"f", "dimensionless", "sternrios", &ShortenParameters::f},
+      {"alpha1", "per_millisecond", "sternrios", &ShortenParameters::alpha1},
+      {"K", "millivolt", "sternrios", &ShortenParameters::K},
+      {"Vbar", "millivolt", "sternrios", &ShortenParameters::Vbar},
+      {"nu_SR", "micromolar_per_millisecond_micrometre3", "razumova", &ShortenParameters::nu_SR},
+      {"K_SR", "micromolar", "razumova", &ShortenParameters::K_SR},
+      {"L_e", "micrometre3_per_millisecond", "razumova", &ShortenParameters::L_e},
+      {"tau_R", "micrometre3_per_millisecond", "razumova", &ShortenParameters::tau_R},
+      {"tau_SR_R", "micrometre3_per_millisecond", "razumova", &ShortenParameters::tau_SR_R},
+      {"L_x", "micrometre", "razumova", &ShortenParameters::L_x},
+      {"R_R", "micrometre", "razumova", &ShortenParameters::R_R},
+      {"k_T_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_T_on},
+      {"k_T_off", "per_millisecond", "razumova", &ShortenParameters::k_T_off},
+      {"T_tot", "micromolar", "razumova", &ShortenParameters::T_tot},
+      {"k_P_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_P_on},
+      {"k_P_off", "per_millisecond", "razumova", &ShortenParameters::k_P_off},
+      {"P_tot", "micromolar", "razumova", &ShortenParameters::P_tot},
+      {"k_Mg_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_Mg_on},
+      {"k_Mg_off", "per_millisecond", "razumova", &ShortenParameters::k_Mg_off},
+      {"k_Cs_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_Cs_on},
+      {"k_Cs_off", "per_millisecond", "razumova", &ShortenParameters::k_Cs_off},
+      {"Cs_tot", "micromolar", "razumova", &ShortenParameters::Cs_tot},
+      {"k_CATP_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_CATP_on},
+      {"k_CATP_off", "per_millisecond", "razumova", &ShortenParameters::k_CATP_off},
+      {"k_MATP_on", "per_micromolar_per_millisecond", "razumova", &ShortenParameters::k_MATP_on},
+      {"k_MATP_off", "per_millisecond", "razumova", &ShortenParameters::k_MATP_off},
+      {"tau_ATP", "micrometre3_per_millisecond", "razumova", &ShortenParameters::tau_ATP},
+      {"tau_Mg", "micrometre3_per_millisecond", "razumova", &ShortenParameters::tau_Mg},
+      {"k_0_on", "per_millisecond", "razumova", &ShortenParameters::k_0_on},
+      {"k_0_off", "per_millisecond", "razumova", &ShortenParameters::k_0_off},
+      {"k_Ca_on", "per_millisecond", "razumova", &ShortenParameters::k_Ca_on},
+      {"k_Ca_off", "per_millisecond", "razumova", &ShortenParameters::k_Ca_off},
+      {"f_o", "per_millisecond", "razumova", &ShortenParameters::f_o},
+      {"f_p", "per_millisecond", "razumova", &ShortenParameters::f_p},
+      {"h_o", "per_millisecond", "razumova", &ShortenParameters::h_o},
+      {"h_p", "per_millisecond", "razumova", &ShortenParameters::h_p},
+      {"g_o", "per_millisecond", "razumova", &ShortenParameters::g_o},
+      {"b_p", "per_millisecond", "razumova", &ShortenParameters::b_p},
+      {"k_p", "micrometre3_per_millisecond", "razumova", &ShortenParameters::k_p},
+      {"A_p", "per_milliM3_per_millisecond", "razumova", &ShortenParameters::A_p},
+      {"B_p", "per_milliM2_per_millisecond", "razumova", &ShortenParameters::B_p},
+      {"PP", "milliM2", "razumova", &ShortenParameters::PP},
+      {"i2", "micrometre3_per_millisecond", "razumova", &ShortenParameters::i2},
+    };
+    return table;
+  }
+
+  namespace
+  {
+    const std::vector<VariableInfo> &shorten_state_info()
+    {
+      static const std::vector<VariableInfo> info = {
+        {"vS", "millivolt", "wal_environment"},
+        {"vT", "millivolt", "wal_environment"},
+        {"K_t", "milliM", "wal_environment"},
+        {"K_i", "milliM", "wal_environment"},
+        {"K_e", "milliM", "wal_environment"},
+        {"Na_i", "milliM", "wal_environment"},
+        {"Na_t", "milliM", "wal_environment"},
+        {"Na_e", "milliM", "wal_environment"},
+        {"n", "dimensionless", "sarco_DR_channel"},
+        {"h_K", "dimensionless", "sarco_DR_channel"},
+        {"m", "dimensionless", "sarco_Na_channel"},
+        {"h", "dimensionless", "sarco_Na_channel"},
+        {"S", "dimensionless", "sarco_Na_channel"},
+        {"n_t", "dimensionless", "t_DR_channel"},
+        {"h_K_t", "dimensionless", "t_DR_channel"},
+        {"m_t", "dimensionless", "t_Na_channel"},
+        {"h_t", "dimensionless", "t_Na_channel"},
+        {"S_t", "dimensionless", "t_Na_channel"},
+        {"O_0", "dimensionless", "sternrios"},
+        {"O_1", "dimensionless", "sternrios"},
+        {"O_2", "dimensionless", "sternrios"},
+        {"O_3", "dimensionless", "sternrios"},
+        {"O_4", "dimensionless", "sternrios"},
+        {"C_0", "dimensionless", "sternrios"},
+        {"C_1", "dimensionless", "sternrios"},
+        {"C_2", "dimensionless", "sternrios"},
+        {"C_3", "dimensionless", "sternrios"},
+        {"C_4", "dimensionless", "sternrios"},
+        {"Ca_1", "micromolar", "razumova"},
+        {"Ca_SR1", "micromolar", "razumova"},
+        {"Ca_2", "micromolar", "razumova"},
+        {"Ca_SR2", "micromolar", "razumova"},
+        {"Ca_T_2", "micromolar", "razumova"},
+        {"Ca_P1", "micromolar", "razumova"},
+        {"Ca_P2", "micromolar", "razumova"},
+        {"Mg_P1", "micromolar", "razumova"},
+        {"Mg_P2", "micromolar", "razumova"},
+        {"Ca_Cs1", "micromolar", "razumova"},
+        {"Ca_Cs2", "micromolar", "razumova"},
+        {"Ca_ATP1", "micromolar", "razumova"},
+        {"Ca_ATP2", "micromolar", "razumova"},
+        {"Mg_ATP1", "micromolar", "razumova"},
+        {"Mg_ATP2", "micromolar", "razumova"},
+        {"ATP1", "micromolar", "razumova"},
+        {"ATP2", "micromolar", "razumova"},
+        {"Mg1", "micromolar", "razumova"},
+        {"Mg2", "micromolar", "razumova"},
+        {"Ca_CaT2", "micromolar", "razumova"},
+        {"D_0", "micromolar", "razumova"},
+        {"D_1", "micromolar", "razumova"},
+        {"D_2", "micromolar", "razumova"},
+        {"A_1", "micromolar", "razumova"},
+        {"A_2", "micromolar", "razumova"},
+        {"P", "milliM", "razumova"},
+        {"P_SR", "milliM", "razumova"},
+        {"P_C_SR", "milliM", "razumova"},
+      };
+      return info;
+    }
+
+    // The published initial values of the fast-twitch file, in ShortenState order.
+    const std::vector<double> fast_initial_state = {
+      -79.974,  -80.2,  5.9,    150.9,  5.9,   12.7,  133,  133, // vS .. Na_e
+      0.009466, 0.9952, 0.0358, 0.4981, 0.581,                   // n, h_K, m, h, S
+      0.009466, 0.9952, 0.0358, 0.4981, 0.581,                   // n_t, h_K_t, m_t, h_t, S_t
+      0,        0,      0,      0,      0,     1,     0,    0,    0,   0, // O_0..O_4, C_0..C_4
+      0.1,      1500,   0.1,    1500,   25,    615,   615,  811,  811, 16900,
+      16900,                                                         // Ca_1 .. Ca_Cs2
+      0.4,      0.4,    7200,   7200,   799.6, 799.6, 1000, 1000, 3, // Ca_ATP1 .. Ca_CaT2
+      0.8,      1.2,    3,      0.3,    0.23,  0.23,  0.23, 0.23};   // D_0 .. P_C_SR
+
+    // The initial values of the slow-twitch file (a rest state), in ShortenState order.
+    const std::vector<double> slow_initial_state = {
+      -82.265452,  -82.205709,  6.137539,     150.901412,   5.891642,   12.699134,  132.186003,
+      133.009207,  0.006824,    0.995321,     0.026848,     0.598402,   0.586035,   0.006883,
+      0.996416,    0.027053,    0.595856,     0.586011,     0.000002,   0.000006,   0.000007,
+      0.000003,    0.000001,    0.883113,     0.111480,     0.005277,   0.000111,   0.000001,
+      0.884732,    1580.867624, 0.399902,     1581.712973,  8.194027,   615.000000, 615.000000,
+      811.000000,  811.000000,  17306.257267, 17310.310128, 2.244070,   1.523121,   7242.253138,
+      7242.274705, 755.502793,  756.202174,   957.730848,   957.725457, 1.347074,   0.343574,
+      0.554181,    1.342379,    0.133380,     0.106577,     0.231949,   0.284897,   0.173921};
+
+    // Names the slow-twitch file uses for parameters of the fast file.
+    std::string canonical_parameter_name(const std::string &name)
+    {
+      if (name == "L_S_0")
+        return "L_x";
+      if (name == "T_tot_0")
+        return "T_tot";
+      return name;
+    }
+
+    const ShortenParameters::Entry &find_entry(const std::string &model, const std::string &name)
+    {
+      const std::string canonical = canonical_parameter_name(name);
+      for (const auto &entry : ShortenParameters::entries())
+        if (canonical == entry.name)
+          return entry;
+      std::string names;
+      for (const auto &entry : ShortenParameters::entries())
+        names += (names.empty() ? "" : ", ") + std::string(entry.name);
+      throw InputError("model '" + model + "' has no parameter '" + name +
+                       "' (its parameters: " + names + ")");
+    }
+
+    // Start times of the published stimulus protocol (fast CellML file): 0, 50, ..., 400 ms.
+    constexpr unsigned int n_published_pulses = 9;
+    constexpr double pulse_period             = 50.0;
+    constexpr double pulse_duration           = 0.5;
+    constexpr double pulse_amplitude          = 150.0; // uA/cm^2
+  }                                                    // namespace
+
+  ShortenModel::ShortenModel(const FibreType type)
+      : type(type)
+      , prm(type == FibreType::fast ? ShortenParameters::fast_twitch()
+                                    : ShortenParameters::slow_twitch())
+  {
+  }
+
+  std::string ShortenModel::name() const
+  {
+    return type == FibreType::fast ? "shorten-fast" : "shorten-slow";
+  }
+
+  const std::vector<VariableInfo> &ShortenModel::state_info() const
+  {
+    return shorten_state_info();
+  }
+
+  std::vector<double> ShortenModel::initial_state() const
+  {
+    return type == FibreType::fast ? fast_initial_state : slow_initial_state;
+  }
+
+  const std::vector<VariableInfo> &ShortenModel::parameter_info() const
+  {
+    static const std::vector<VariableInfo> info = [] {
+      std::vector<VariableInfo> result;
+      for (const auto &entry : ShortenParameters::entries())
+        result.push_back({entry.name, entry.unit, entry.component});
+      return result;
+    }();
+    return info;
+  }
+
+  double ShortenModel::parameter(const std::string &parameter_name) const
+  {
+    return prm.*(find_entry(name(), parameter_name).member);
+  }
+
+  void ShortenModel::set_parameter(const std::string &parameter_name, const double value)
+  {
+    const auto &entry = find_entry(name(), parameter_name);
+    if (!std::isfinite(value))
+      throw InputError("parameter '" + parameter_name + "' of model '" + name() +
+                       "' must be a finite number");
+    prm.*(entry.member) = value;
+  }
+
+  double ShortenModel::own_stimulus_current(const double t) const
+  {
+    // As the CellML piecewise: on for t_k <= t < t_k + 0.5 ms (off at exactly t_k + 0.5).
+    const unsigned int n_pulses =
+      own_stimulus == OwnStimulus::none
+        ? 0
+        : (own_stimulus == OwnStimulus::single ? 1 : n_published_pulses);
+    for (unsigned int k = 0; k < n_pulses; ++k)
+      if (t >= k * pulse_period && t < k * pulse_period + pulse_duration)
+        return pulse_amplitude;
+    return 0.0;
+  }
+
+  std::vector<double> ShortenModel::own_stimulus_edges(const double t_begin,
+                                                       const double t_end) const
+  {
+    const unsigned int n_pulses =
+      own_stimulus == OwnStimulus::none
+        ? 0
+        : (own_stimulus == OwnStimulus::single ? 1 : n_published_pulses);
+    std::vector<double> edges;
+    for (unsigned int k = 0; k < n_pulses; ++k)
+      for (const double edge : {k * pulse_period, k * pulse_period + pulse_duration})
+        if (edge > t_begin && edge < t_end)
+          edges.push_back(edge);
+    return edges;
+  }
+
+  std::unique_ptr<CellModel> ShortenModel::clone() const
+  {
+    return std::make_unique<ShortenModel>(*this);
+  }
+
+  void ShortenModel::rhs(const double t, const double *y, const double i_app, double *dydt) const
+  {
+    shorten_2007_rhs<double>(prm, y, i_app + own_stimulus_current(t), dydt, nullptr);
+  }
+
+  void ShortenModel::rhs_batch(const double t,
+                               const Batch *y,
+                               const Batch &i_app,
+                               Batch *dydt,
+                               Batch *a) const
+  {
+    const double i_own = own_stimulus_current(t);
+    if (i_own == 0.0)
+      shorten_2007_rhs<Batch>(prm, y, i_app, dydt, a);
+    else
+      shorten_2007_rhs<Batch>(prm, y, i_app + Batch(i_own), dydt, a);
+  }
+
+  std::vector<bool> ShortenModel::rush_larsen_states() const
+  {
+    return shorten_rush_larsen_states();
+  }
+} // namespace musculus::cell
