@@ -9,3 +9,6 @@ musculus_setup_target(musculus_cell SIMD)
 target_link_libraries(musculus_cell musculus::io
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
   SUNDIALS::sunlinsoldense_shared)
+
+# The CellML reader and interpreter (its own target, musculus::cellml).
+add_subdirectory(cellml)
