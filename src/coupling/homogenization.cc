@@ -19,11 +19,17 @@ namespace musculus::coupling
         offsets.push_back(point_element.size());
         for (const auto &point : fibre.points)
           {
-            if (point.element >= gauss_points.size() || gauss_points[point.element].empty())
+            if (point.element >= gauss_points.size())
               throw InputError("homogenization: a fibre point lies in element " +
-                               std::to_string(point.element) +
-                               ", which has no Gauss points (the mesh has " +
-                               std::to_string(gauss_points.size()) + " elements)");
+                               std::to_string(point.element) + ", but the mesh has " +
+                               std::to_string(gauss_points.size()) + " elements");
+            point_element.push_back(point.element);
+            if (gauss_points[point.element].empty())
+              {
+                // An element another process owns: its Gauss points are not here.
+                point_gauss.push_back(not_local);
+                continue;
+              }
             const auto &gp       = gauss_points[point.element];
             unsigned int nearest = 0;
             double best          = std::numeric_limits<double>::max();
@@ -38,7 +44,6 @@ namespace musculus::coupling
                     nearest = q;
                   }
               }
-            point_element.push_back(point.element);
             point_gauss.push_back(nearest);
             ++element_count[point.element];
             ++gauss_count[point.element][nearest];
@@ -60,6 +65,8 @@ namespace musculus::coupling
     // Sequential in fibre-point order: the result does not depend on threads or processes.
     for (std::size_t i = 0; i < point_values.size(); ++i)
       {
+        if (point_gauss[i] == not_local)
+          continue;
         sums[point_element[i]][point_gauss[i]] += point_values[i];
         element_sum[point_element[i]] += point_values[i];
       }

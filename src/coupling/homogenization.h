@@ -20,6 +20,11 @@ namespace musculus::coupling
    * The map is computed once from the fibre geometry and the Gauss points' physical positions (in
    * whatever order the mechanics numbers them); apply() is then a sparse average per coupling step.
    *
+   * In a parallel run each process passes only the Gauss points of the elements it owns (the others
+   * empty); fibre points in elements without Gauss points are then skipped. With one element per
+   * cell (no refinement) an element is never split between processes, so the result is the serial
+   * one.
+   *
    * Fibre-point fields are flat vectors: fibre after fibre in FibreSet order, point after point
    * along each fibre (index point_offset(f) + p).
    */
@@ -38,9 +43,12 @@ namespace musculus::coupling
     std::size_t n_fibre_points() const { return point_element.size(); }
     /// Index of the first point of fibre @p f in a fibre-point field.
     std::size_t point_offset(const unsigned int f) const { return offsets[f]; }
-    /// Whether element @p e has no fibre points (passive tissue, matrix law only).
+    /// Whether element @p e has no fibre points (passive tissue, matrix law only), or is not local.
     bool is_passive(const unsigned int e) const { return element_count[e] == 0; }
-    /// The Gauss point (of its own element) each fibre point maps to.
+    /// Marks a fibre point whose element has no Gauss points here (owned by another process).
+    static constexpr unsigned int not_local = static_cast<unsigned int>(-1);
+
+    /// The Gauss point (of its own element) each fibre point maps to, or not_local.
     unsigned int gauss_point_of(const std::size_t point) const { return point_gauss[point]; }
     /// The element each fibre point lies in.
     unsigned int element_of(const std::size_t point) const { return point_element[point]; }

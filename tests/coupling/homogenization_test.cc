@@ -115,9 +115,21 @@ TEST(Homogenization, AveragesAreConservedPerElement)
     }
 }
 
-TEST(Homogenization, PointInAnElementWithoutGaussPointsIsAnError)
+// In a parallel run a process knows only its own elements' Gauss points: points elsewhere are
+// skipped, and the local elements get exactly the values of the full map.
+TEST(Homogenization, ElementsWithoutLocalGaussPointsAreSkipped)
 {
-  const auto fibres = fibres_through_two_boxes(10, 3);
-  EXPECT_THROW(musculus::coupling::Homogenization(fibres, {gauss_points(0, 10)}),
+  const double a    = 10;
+  const auto fibres = fibres_through_two_boxes(a, 4);
+  const musculus::coupling::Homogenization full(fibres, {gauss_points(0, a), gauss_points(a, a)});
+  const musculus::coupling::Homogenization local(fibres, {{}, gauss_points(a, a)});
+  std::vector<double> values(full.n_fibre_points());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    values[i] = 1.0 + 0.01 * i;
+  const auto f = full.apply(values), l = local.apply(values);
+  EXPECT_TRUE(l[0].empty());
+  for (unsigned int q = 0; q < 27; ++q)
+    EXPECT_DOUBLE_EQ(l[1][q], f[1][q]);
+  EXPECT_THROW(musculus::coupling::Homogenization(fibres, {gauss_points(0, a)}),
                musculus::InputError);
 }
