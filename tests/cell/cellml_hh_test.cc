@@ -105,6 +105,8 @@ TEST(CellmlHodgkinHuxley, AppliedCurrentAndOwnStimulus)
   model.set_parameter("Cm", 1.0);
 
   // none (the default): no stimulus at t = 10.2; periodic: as written; single: only for t < 1 ms.
+  EXPECT_EQ(model.own_stimulus_current(10.2), 0.0);
+  EXPECT_TRUE(model.own_stimulus_edges(0.0, 100.0).empty());
   model.rhs(10.2, y.data(), 0.0, dydt);
   published_hh(y.data(), 0.0, +1.0, expected);
   EXPECT_TRUE(approx(dydt[0], expected[0], 1e-14, 1e-12));
@@ -112,7 +114,12 @@ TEST(CellmlHodgkinHuxley, AppliedCurrentAndOwnStimulus)
   model.rhs(10.2, y.data(), 0.0, dydt);
   published_hh(y.data(), 20.0, +1.0, expected);
   EXPECT_TRUE(approx(dydt[0], expected[0], 1e-14, 1e-12));
+  EXPECT_EQ(model.own_stimulus_current(10.2), 20.0);
+  EXPECT_EQ(model.own_stimulus_current(10.6), 0.0);
+  EXPECT_EQ(model.own_stimulus_edges(0.0, 100.0), (std::vector<double>{10.0, 10.5}));
   model.set_own_stimulus(OwnStimulus::single);
+  EXPECT_EQ(model.own_stimulus_current(10.2), 0.0);
+  EXPECT_EQ(model.own_stimulus_edges(0.0, 100.0), (std::vector<double>{1.0}));
   model.rhs(10.2, y.data(), 0.0, dydt);
   published_hh(y.data(), 0.0, +1.0, expected);
   EXPECT_TRUE(approx(dydt[0], expected[0], 1e-14, 1e-12));

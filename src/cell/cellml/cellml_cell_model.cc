@@ -5,6 +5,8 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
+#include <set>
 
 namespace musculus::cell::cellml
 {
@@ -98,6 +100,56 @@ namespace musculus::cell::cellml
   void CellmlCellModel::set_parameter(const std::string &name, const double value)
   {
     interpreter.set_parameter(name, value);
+  }
+
+  double CellmlCellModel::own_stimulus_current(const double t) const
+  {
+    if (stimulus == invalid_index || own_stimulus == OwnStimulus::none ||
+        (own_stimulus == OwnStimulus::single && !(t < single_stimulus_end)))
+      return 0.0;
+    const std::vector<double> y = interpreter.initial_state();
+    return interpreter.evaluate_variables(t, y.data())[stimulus];
+  }
+
+  std::vector<double> CellmlCellModel::own_stimulus_edges(const double t_begin,
+                                                          const double t_end) const
+  {
+    const ModelDescription &model = interpreter.description();
+    if (stimulus == invalid_index || own_stimulus == OwnStimulus::none ||
+        model.time == invalid_index)
+      return {};
+    std::set<double> edges;
+    std::set<unsigned int> visited;
+    std::function<void(const Expression &)> collect = [&](const Expression &e) {
+      const bool relation = e.op == Operator::lt || e.op == Operator::leq || e.op == Operator::gt ||
+                            e.op == Operator::geq || e.op == Operator::eq || e.op == Operator::neq;
+      if (relation)
+        for (std::size_t i = 0; i + 1 < e.arguments.size(); ++i)
+          {
+            const Expression &a = e.arguments[i], &b = e.arguments[i + 1];
+            if (a.op == Operator::variable && a.variable == model.time &&
+                b.op == Operator::constant)
+              edges.insert(b.value);
+            if (b.op == Operator::variable && b.variable == model.time &&
+                a.op == Operator::constant)
+              edges.insert(a.value);
+          }
+      if (e.op == Operator::variable &&
+          model.variables[e.variable].kind == VariableKind::algebraic &&
+          visited.insert(e.variable).second)
+        collect(model.algebraic_equations[model.variables[e.variable].index].rhs);
+      for (const auto &argument : e.arguments)
+        collect(argument);
+    };
+    collect(Expression::variable_node(stimulus));
+    if (own_stimulus == OwnStimulus::single)
+      edges.insert(single_stimulus_end);
+    std::vector<double> result;
+    for (const double edge : edges)
+      if (edge > t_begin && edge < t_end &&
+          !(own_stimulus == OwnStimulus::single && edge > single_stimulus_end))
+        result.push_back(edge);
+    return result;
   }
 
   double CellmlCellModel::membrane_capacitance() const

@@ -68,7 +68,25 @@ namespace musculus::cell::cellml
                    Batch *a = nullptr) const override;
 
     /// A copy with the same parameters, options and own-stimulus setting.
-    std::unique_ptr<CellModel> clone() const { return std::make_unique<CellmlCellModel>(*this); }
+    std::unique_ptr<CellModel> clone() const override
+    {
+      return std::make_unique<CellmlCellModel>(*this);
+    }
+
+    /**
+     * The stimulus variable's value at @p t (at the initial state; the stimuli of these files
+     * depend on time only), 0 where the setting switches it off. Informative only: rhs() evaluates
+     * the stimulus inside the model as written, it does not add this to i_app. Positive is taken as
+     * depolarizing (I_HH in Shorten, i_Stim in Hodgkin–Huxley enter the potential equation so).
+     */
+    double own_stimulus_current(double t) const override;
+
+    /**
+     * Where the stimulus switches: the constants the time variable is compared with in the
+     * stimulus variable's equation (and those it depends on), within (t_begin, t_end), sorted; plus
+     * single_stimulus_end for OwnStimulus::single. Empty for none.
+     */
+    std::vector<double> own_stimulus_edges(double t_begin, double t_end) const override;
 
     /// The interpreter (and through it the model description).
     const Interpreter &get_interpreter() const { return interpreter; }
