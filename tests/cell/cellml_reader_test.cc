@@ -537,3 +537,30 @@ TEST(CellmlCellModel, FindsPotentialCapacitanceAndStimulus)
   EXPECT_THROW(CellmlCellModel(shared_data("cellml/hodgkin_huxley_1952.cellml"), wrong),
                InputError);
 }
+
+// If this fails, a CellML 1.1 file (same elements, 1.1 namespace) is refused or read differently,
+// or elements of other namespaces (documentation, metadata) inside the model are not ignored.
+TEST(CellmlReader, ReadsCellml11AndIgnoresForeignElements)
+{
+  const std::string text = R"(<?xml version="1.0"?>
+<model xmlns="http://www.cellml.org/cellml/1.1#" name="decay">
+  <documentation xmlns="http://cellml.org/tmp-documentation"><article>any text</article></documentation>
+  <component name="c">
+    <variable name="t" units="dimensionless"/>
+    <variable name="x" units="dimensionless" initial_value="2"/>
+    <variable name="k" units="dimensionless" initial_value="0.5"/>
+    <math xmlns="http://www.w3.org/1998/Math/MathML">
+      <apply><eq/><apply><diff/><bvar><ci>t</ci></bvar><ci>x</ci></apply>
+        <apply><times/><apply><minus/><ci>k</ci></apply><ci>x</ci></apply></apply>
+    </math>
+  </component>
+</model>
+)";
+  const Interpreter interpreter(read_cellml_string(text, "decay.cellml"));
+  ASSERT_EQ(interpreter.n_states(), 1u);
+  const double y = 2.0;
+  double dydt;
+  interpreter.rhs(0.0, &y, &dydt);
+  EXPECT_EQ(dydt, -1.0);
+  EXPECT_EQ(interpreter.description().variables[interpreter.description().time].name, "t");
+}
