@@ -1,0 +1,368 @@
+#include "fiber/fibre.h"
+
+#include "cell/integrators.h"
+#include "fiber/reference_integrator.h"
+#include "io/input_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <istream>
+#include <limits>
+#include <ostream>
+#include <sstream>
+
+namespace musculus::fiber
+{
+  namespace
+  {
+    constexpr unsigned int lanes = cell::Batch::size;
+
+    std::string number(const double x)
+    {
+      std::ostringstream s;
+      s << x;
+      return s.str();
+    }
+  } // namespace
+
+  unsigned int FibreSpec::n_nodes() const
+  {
+    if (!(points_per_mm >= 1))
+      throw InputError("fibre resolution " + number(points_per_mm) +
+                       " points per mm is below the minimum of 1 point per mm (SPEC.md section 5)");
+    if (!(length > 0))
+      throw InputError("fibre length " + number(length) + " mm must be positive");
+    const double intervals = std::max(1.0, std::round(length * points_per_mm));
+    return static_cast<unsigned int>(intervals) + 1;
+  }
+
+  void with_fibre_capacitance(cell::CellModel &model, const double C_m)
+  {
+    // The cell keeps uF/cm^2 (SPEC.md section 4); 1 uF/mm^2 = 100 uF/cm^2.
+    const double value = C_m * mm2_per_cm2;
+    for (const char *name : {"C_m", "Cm", "C"})
+      for (const auto &p : model.parameter_info())
+        if (p.name == name)
+          {
+            model.set_parameter(name, value);
+            return;
+          }
+    throw InputError(
+      "cell model '" + model.name() +
+      "' has no membrane-capacitance parameter (C_m, Cm or C) to set the fibre's C_m");
+  }
+
+  Fibre::Fibre(std::shared_ptr<const cell::CellModel> model_in,
+               const FibreSpec &spec_in,
+               const std::vector<double> &initial_state)
+      : cell_model(std::move(model_in))
+      , fibre_spec(spec_in)
+      , n(spec_in.n_nodes())
+      , ns(cell_model->n_states())
+      , n_padded((n + lanes - 1) / lanes * lanes)
+      , v_index(cell_model->membrane_potential_index())
+      , cable(spec_in.length, n, spec_in.numerics.mass)
+  {
+    if (initial_state.size() != ns)
+      throw InputError("initial state of " + std::to_string(initial_state.size()) +
+                       " values for a cell model with " + std::to_string(ns) + " states");
+    // The cable and the cell must agree on C_m (uF/mm^2 vs uF/cm^2): a mismatch is the factor-100
+    // pitfall.
+    const double cell_C_m = cell_model->membrane_capacitance() / mm2_per_cm2;
+    if (std::abs(cell_C_m - fibre_spec.cable.C_m) > 1e-9 * std::abs(fibre_spec.cable.C_m))
+      throw InputError("the cell model's C_m (" + number(cell_model->membrane_capacitance()) +
+                       " uF/cm^2) differs from the fibre's (" + number(fibre_spec.cable.C_m) +
+                       " uF/mm^2); call with_fibre_capacitance on the model");
+    if (!(fibre_spec.numerics.time_step > 0))
+      throw InputError("fibre time step must be positive");
+    if (cell_model->has_crossbridges())
+      {
+        a1_index = static_cast<int>(cell_model->state_index("A_1"));
+        a2_index = static_cast<int>(cell_model->state_index("A_2"));
+      }
+    y.resize(std::size_t(ns) * n_padded);
+    for (unsigned int s = 0; s < ns; ++s)
+      std::fill(y.begin() + std::size_t(s) * n_padded,
+                y.begin() + std::size_t(s + 1) * n_padded,
+                initial_state[s]);
+    stimulus_weight.assign(n_padded, 0.0);
+    const auto w = cable.source_weights(midpoint(), fibre_spec.stimulus.length);
+    std::copy(w.begin(), w.end(), stimulus_weight.begin());
+    // A stimulated length shorter than h may miss every node; stimulate the nearest node then.
+    if (*std::max_element(w.begin(), w.end()) == 0)
+      stimulus_weight[static_cast<unsigned int>(std::round(midpoint() / spacing()))] = 1;
+    cell_scheme = cell::fast_scheme_from_string(fibre_spec.numerics.cell_scheme);
+    i_app.assign(n_padded, 0.0);
+    detectors.resize(n);
+    v_old.resize(n_padded);
+    work.resize(n_padded);
+  }
+
+  Fibre::~Fibre()                            = default;
+  Fibre::Fibre(Fibre &&) noexcept            = default;
+  Fibre &Fibre::operator=(Fibre &&) noexcept = default;
+
+  void Fibre::set_firing_times(std::vector<double> times)
+  {
+    std::sort(times.begin(), times.end());
+    for (const double f : times)
+      if (!std::isfinite(f) || f < 0)
+        throw InputError("firing time " + number(f) + " ms is not a non-negative number");
+    firings = std::move(times);
+  }
+
+  void Fibre::add_firing(const double time)
+  {
+    if (!std::isfinite(time) || time < t - 1e-12)
+      throw InputError("firing time " + number(time) + " ms is before the fibre's current time " +
+                       number(t) + " ms");
+    firings.insert(std::upper_bound(firings.begin(), firings.end(), time), time);
+  }
+
+  unsigned int Fibre::n_applied_firings() const
+  {
+    return static_cast<unsigned int>(std::upper_bound(firings.begin(), firings.end(), t) -
+                                     firings.begin());
+  }
+
+  bool Fibre::stimulus_on(const double t_mid) const
+  {
+    for (const double f : firings)
+      if (t_mid >= f && t_mid < f + fibre_spec.stimulus.duration)
+        return true;
+    return false;
+  }
+
+  double Fibre::next_stimulus_edge(const double time) const
+  {
+    constexpr double eps = 1e-12;
+    double next          = std::numeric_limits<double>::infinity();
+    for (const double f : firings)
+      {
+        if (f > time + eps)
+          next = std::min(next, f);
+        if (f + fibre_spec.stimulus.duration > time + eps)
+          next = std::min(next, f + fibre_spec.stimulus.duration);
+      }
+    return next;
+  }
+
+  double Fibre::A_1(const unsigned int i) const
+  {
+    return a1_index < 0 ? std::numeric_limits<double>::quiet_NaN() : state(a1_index)[i];
+  }
+
+  double Fibre::A_2(const unsigned int i) const
+  {
+    return a2_index < 0 ? std::numeric_limits<double>::quiet_NaN() : state(a2_index)[i];
+  }
+
+  std::vector<double> Fibre::node_state(const unsigned int i) const
+  {
+    std::vector<double> s(ns);
+    for (unsigned int k = 0; k < ns; ++k)
+      s[k] = state(k)[i];
+    return s;
+  }
+
+  std::vector<std::vector<double>> Fibre::activation_times() const
+  {
+    std::vector<std::vector<double>> times(n);
+    for (unsigned int i = 0; i < n; ++i)
+      times[i] = detectors[i].times();
+    return times;
+  }
+
+  std::vector<double> Fibre::positions() const
+  {
+    std::vector<double> x(n);
+    for (unsigned int i = 0; i < n; ++i)
+      x[i] = position(i);
+    return x;
+  }
+
+  ConductionVelocity Fibre::conduction_velocity(const unsigned int event) const
+  {
+    return fiber::conduction_velocity(positions(), activation_times(), midpoint(), event);
+  }
+
+  bool Fibre::is_uniform() const
+  {
+    for (unsigned int s = 0; s < ns; ++s)
+      {
+        const double *v = state(s);
+        for (unsigned int i = 1; i < n; ++i)
+          if (std::abs(v[i] - v[0]) > 1e-13 * (1 + std::abs(v[0])))
+            return false;
+      }
+    return true;
+  }
+
+  void Fibre::broadcast_node0()
+  {
+    for (unsigned int s = 0; s < ns; ++s)
+      {
+        double *v = y.data() + std::size_t(s) * n_padded;
+        std::fill(v + 1, v + n_padded, v[0]);
+      }
+  }
+
+  void Fibre::advance(const double t_end)
+  {
+    if (t_end < t - 1e-12)
+      throw InputError("cannot advance a fibre backwards, from " + number(t) + " to " +
+                       number(t_end) + " ms");
+    if (t_end <= t)
+      return;
+    if (fibre_spec.numerics.method == TimeMethod::reference)
+      {
+        if (!reference)
+          reference = std::make_unique<ReferenceIntegrator>(*this);
+        reference->advance(*this, t_end);
+        uniform = false;
+        return;
+      }
+    // A uniform fibre without a stimulus in this interval stays uniform: K 1 = 0, so every node
+    // follows one cell (SPEC.md section 5 "activity is local in time": a fibre at rest costs one
+    // cell).
+    if (uniform && !stimulus_on(t) && next_stimulus_edge(t) >= t_end)
+      advance_uniform(t_end);
+    else
+      advance_fast(t_end);
+  }
+
+  void Fibre::advance_uniform(const double t_end)
+  {
+    const double dt = fibre_spec.numerics.rest_time_step;
+    while (t < t_end - 1e-12)
+      {
+        const double h = std::min(dt, t_end - t);
+        // One batch holds node 0 (and seven copies): the cost of one SIMD cell step for the whole
+        // fibre.
+        const unsigned int n_saved = n;
+        n                          = 1;
+        cell_step(t, h, false);
+        n = n_saved;
+        t += h;
+        ++stats.steps;
+        ++stats.uniform_steps;
+      }
+    broadcast_node0();
+    last_max_slope = 0;
+  }
+
+  void Fibre::advance_fast(const double t_end)
+  {
+    const NumericalSettings &num = fibre_spec.numerics;
+    const double *V              = state(v_index);
+    while (t < t_end - 1e-12)
+      {
+        const double edge    = next_stimulus_edge(t);
+        const bool quiescent = !stimulus_on(t) && last_max_slope < num.rest_threshold &&
+                               edge >= t + num.rest_time_step && num.rest_time_step > num.time_step;
+        double h = quiescent ? num.rest_time_step : num.time_step;
+        h        = std::min({h, t_end - t, edge - t});
+        // Avoid a sliver step just before an edge or the end: stretch the step to reach it.
+        const double limit = std::min(edge, t_end);
+        if (limit - (t + h) < 1e-3 * h)
+          h = limit - t;
+        const bool stim = stimulus_on(t + 0.5 * h);
+        if (stim)
+          uniform = false;
+        std::copy(V, V + n, v_old.begin());
+        if (num.splitting == Splitting::strang)
+          {
+            cell_step(t, 0.5 * h, stim);
+            diffusion_step(h);
+            cell_step(t + 0.5 * h, 0.5 * h, stim);
+          }
+        else
+          {
+            cell_step(t, h, stim);
+            diffusion_step(h);
+          }
+        double max_slope = 0;
+        for (unsigned int i = 0; i < n; ++i)
+          {
+            const double slope = (V[i] - v_old[i]) / h;
+            if (!std::isfinite(slope))
+              throw SolverError("membrane potential is not finite at node " + std::to_string(i) +
+                                " (x = " + number(position(i)) + " mm) at t = " + number(t + h) +
+                                " ms; reduce Fibres/Time step");
+            max_slope = std::max(max_slope, std::abs(slope));
+            detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
+          }
+        last_max_slope = max_slope;
+        t += h;
+        ++stats.steps;
+        if (quiescent)
+          ++stats.rest_steps;
+      }
+  }
+
+  void Fibre::cell_step(const double time, const double dt, const bool stimulus)
+  {
+    const double max_dt  = fibre_spec.numerics.cell_time_step;
+    const unsigned int k = std::max(1u, static_cast<unsigned int>(std::ceil(dt / max_dt - 1e-9)));
+    const double h       = dt / k;
+    // The stimulus in the cell's units: uA/mm^2 -> uA/cm^2 (SPEC.md section 4: convert in one
+    // place).
+    const double i_stim = stimulus ? fibre_spec.stimulus.current * mm2_per_cm2 : 0.0;
+    for (unsigned int i = 0; i < n; ++i)
+      i_app[i] = i_stim * stimulus_weight[i];
+    for (unsigned int sub = 0; sub < k; ++sub)
+      cell::fast_step(
+        *cell_model, time + sub * h, h, n, n_padded, y.data(), i_app.data(), cell_scheme);
+    stats.cell_node_steps += static_cast<unsigned long long>(n) * k;
+  }
+
+  void Fibre::diffusion_step(const double dt)
+  {
+    const double theta =
+      fibre_spec.numerics.diffusion == DiffusionScheme::crank_nicolson ? 0.5 : 1.0;
+    cable.theta_step(fibre_spec.cable.diffusivity(),
+                     dt,
+                     theta,
+                     y.data() + std::size_t(v_index) * n_padded,
+                     work.data());
+  }
+
+  void Fibre::save(std::ostream &out) const
+  {
+    const unsigned int header[] = {n, ns};
+    out.write(reinterpret_cast<const char *>(header), sizeof(header));
+    const double values[] = {t, last_max_slope, double(uniform)};
+    out.write(reinterpret_cast<const char *>(values), sizeof(values));
+    out.write(reinterpret_cast<const char *>(y.data()), y.size() * sizeof(double));
+    const std::size_t n_firings = firings.size();
+    out.write(reinterpret_cast<const char *>(&n_firings), sizeof(n_firings));
+    out.write(reinterpret_cast<const char *>(firings.data()), n_firings * sizeof(double));
+    for (const auto &d : detectors)
+      d.save(out);
+  }
+
+  void Fibre::load(std::istream &in)
+  {
+    unsigned int header[2];
+    in.read(reinterpret_cast<char *>(header), sizeof(header));
+    if (!in || header[0] != n || header[1] != ns)
+      throw InputError("fibre checkpoint does not match this fibre (" + std::to_string(header[0]) +
+                       " nodes x " + std::to_string(header[1]) + " states, expected " +
+                       std::to_string(n) + " x " + std::to_string(ns) + ")");
+    double values[3];
+    in.read(reinterpret_cast<char *>(values), sizeof(values));
+    t              = values[0];
+    last_max_slope = values[1];
+    uniform        = values[2] != 0;
+    in.read(reinterpret_cast<char *>(y.data()), y.size() * sizeof(double));
+    std::size_t n_firings = 0;
+    in.read(reinterpret_cast<char *>(&n_firings), sizeof(n_firings));
+    firings.resize(n_firings);
+    in.read(reinterpret_cast<char *>(firings.data()), n_firings * sizeof(double));
+    for (auto &d : detectors)
+      d.load(in);
+    if (!in)
+      throw InputError("fibre checkpoint is truncated");
+    reference.reset();
+  }
+} // namespace musculus::fiber

@@ -1,0 +1,169 @@
+#include "fiber/parameters.h"
+
+#include "io/input_error.h"
+
+namespace musculus::fiber
+{
+  CableProperties FibreParameters::cable_of(const std::string &type) const
+  {
+    CableProperties c = cable;
+    if (type == "fast")
+      c.C_m = C_m_fast;
+    else if (type == "slow")
+      c.C_m = C_m_slow;
+    else
+      throw InputError("unknown fibre type '" + type + "' (expected fast or slow)");
+    return c;
+  }
+
+  void FibreParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Fibres");
+    prm.declare_entry("Intracellular conductivity",
+                      "0.893",
+                      Patterns::Double(0),
+                      "sigma_i (mS/mm) of the 1D bidomain equations; the monodomain cable uses "
+                      "sigma_i sigma_e / (sigma_i + sigma_e). SPEC.md section 5.");
+    prm.declare_entry("Extracellular conductivity",
+                      "0.67",
+                      Patterns::Double(0),
+                      "sigma_e (mS/mm). SPEC.md section 5.");
+    prm.declare_entry(
+      "Surface to volume ratio",
+      "50",
+      Patterns::Double(0),
+      "A_m (1/mm), membrane area per volume (fibre diameter 80 um). SPEC.md section 5.");
+    prm.declare_entry("Membrane capacitance fast",
+                      "0.01",
+                      Patterns::Double(0),
+                      "C_m (uF/mm^2) of fast-twitch fibres; replaces the cell model's own C_m "
+                      "(converted to uF/cm^2). SPEC.md section 5.");
+    prm.declare_entry("Membrane capacitance slow",
+                      "0.0058",
+                      Patterns::Double(0),
+                      "C_m (uF/mm^2) of slow-twitch fibres. SPEC.md section 5.");
+    prm.declare_entry("Points per mm",
+                      "16",
+                      Patterns::Double(1),
+                      "Grid resolution along the fibres (points per mm; h = 1/value). At least 1. "
+                      "SPEC.md sections 2 and 5.");
+    prm.declare_entry(
+      "Stimulus current",
+      "400",
+      Patterns::Double(0),
+      "Stimulus current density per membrane area (uA/mm^2) at the innervation point "
+      "while a firing is applied; the monodomain source is A_m times it. The default "
+      "elicits exactly one action potential per firing at 2 to 128 points per mm "
+      "(tests/fiber). SPEC.md section 5, Decision.");
+    prm.declare_entry("Stimulus duration",
+                      "0.1",
+                      Patterns::Double(0),
+                      "Duration of the stimulus of one firing (ms). SPEC.md section 5.");
+    prm.declare_entry(
+      "Stimulated length",
+      "0.5",
+      Patterns::Double(0),
+      "Length of fibre centred on its midpoint over which the stimulus is applied (mm); "
+      "the nodal weights are the overlap of each hat function with it, so the injected "
+      "charge does not depend on h. SPEC.md section 5, Decision.");
+    prm.declare_entry(
+      "Time integration",
+      "fast",
+      Patterns::Selection("fast|reference"),
+      "fast: operator splitting with a vectorized cell step and an implicit tridiagonal "
+      "diffusion step; reference: CVODE BDF on the whole semi-discrete system. "
+      "SPEC.md section 5.");
+    prm.declare_entry("Splitting",
+                      "strang",
+                      Patterns::Selection("strang|godunov"),
+                      "Operator splitting of the fast path. SPEC.md section 5.");
+    prm.declare_entry("Diffusion scheme",
+                      "crank-nicolson",
+                      Patterns::Selection("crank-nicolson|backward-euler"),
+                      "Implicit scheme of the diffusion step of the fast path. SPEC.md section 5.");
+    prm.declare_entry("Mass matrix",
+                      "consistent",
+                      Patterns::Selection("consistent|lumped"),
+                      "Mass matrix of the linear finite elements. SPEC.md section 5.");
+    prm.declare_entry("Time step",
+                      "0.005",
+                      Patterns::Double(0),
+                      "Splitting time step of the fast path (ms); the reference path samples its "
+                      "solution at this step for the upstroke detection. SPEC.md section 5.");
+    prm.declare_entry(
+      "Cell time step",
+      "0.001",
+      Patterns::Double(0),
+      "Largest step of the cell model's fast scheme (ms); a splitting sub-step takes as "
+      "many equal cell steps as this requires. SPEC.md sections 4 and 5.");
+    prm.declare_entry("Cell scheme",
+                      "rush-larsen-heun",
+                      Patterns::Selection("rush-larsen-heun|rush-larsen-euler"),
+                      "Fast scheme of the cell step (src/cell/integrators.h): second-order Heun or "
+                      "first-order Euler, exponential for the gating variables.");
+    prm.declare_entry(
+      "Rest time step",
+      "0.005",
+      Patterns::Double(0),
+      "Splitting time step while a fibre is quiescent (no stimulus within this step, "
+      "max |dV/dt| below Rest threshold); equal to Time step switches it off (ms).");
+    prm.declare_entry("Rest threshold",
+                      "0.05",
+                      Patterns::Double(0),
+                      "max |dV/dt| (mV/ms) below which a fibre counts as quiescent.");
+    prm.declare_entry("Reference relative tolerance",
+                      "1e-6",
+                      Patterns::Double(0),
+                      "CVODE relative tolerance of the reference path.");
+    prm.declare_entry("Reference absolute tolerance",
+                      "1e-7",
+                      Patterns::Double(0),
+                      "CVODE absolute tolerance of the reference path (in each state's unit).");
+    prm.declare_entry("Upstroke threshold",
+                      "20",
+                      Patterns::Double(0),
+                      "dV/dt (mV/ms) above which a node is in an upstroke; the time of the maximum "
+                      "dV/dt of each upstroke is its activation time, from which the conduction "
+                      "velocity is measured. SPEC.md section 5.");
+    prm.leave_subsection();
+  }
+
+  void FibreParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Fibres");
+    cable.sigma_i     = prm.get_double("Intracellular conductivity");
+    cable.sigma_e     = prm.get_double("Extracellular conductivity");
+    cable.A_m         = prm.get_double("Surface to volume ratio");
+    C_m_fast          = prm.get_double("Membrane capacitance fast");
+    C_m_slow          = prm.get_double("Membrane capacitance slow");
+    cable.C_m         = C_m_fast;
+    points_per_mm     = prm.get_double("Points per mm");
+    stimulus.current  = prm.get_double("Stimulus current");
+    stimulus.duration = prm.get_double("Stimulus duration");
+    stimulus.length   = prm.get_double("Stimulated length");
+    numerics.method =
+      prm.get("Time integration") == "reference" ? TimeMethod::reference : TimeMethod::fast;
+    numerics.splitting = prm.get("Splitting") == "godunov" ? Splitting::godunov : Splitting::strang;
+    numerics.diffusion = prm.get("Diffusion scheme") == "backward-euler"
+                           ? DiffusionScheme::backward_euler
+                           : DiffusionScheme::crank_nicolson;
+    numerics.mass =
+      prm.get("Mass matrix") == "lumped" ? MassMatrix::lumped : MassMatrix::consistent;
+    numerics.time_step          = prm.get_double("Time step");
+    numerics.cell_time_step     = prm.get_double("Cell time step");
+    numerics.cell_scheme        = prm.get("Cell scheme");
+    numerics.rest_time_step     = prm.get_double("Rest time step");
+    numerics.rest_threshold     = prm.get_double("Rest threshold");
+    numerics.reference_rtol     = prm.get_double("Reference relative tolerance");
+    numerics.reference_atol     = prm.get_double("Reference absolute tolerance");
+    numerics.upstroke_threshold = prm.get_double("Upstroke threshold");
+    prm.leave_subsection();
+    if (!(numerics.time_step > 0) || !(numerics.cell_time_step > 0))
+      throw InputError("Fibres/Time step and Fibres/Cell time step must be > 0 ms");
+    if (numerics.rest_time_step < numerics.time_step)
+      throw InputError("Fibres/Rest time step (" + std::to_string(numerics.rest_time_step) +
+                       " ms) must be >= Fibres/Time step (" + std::to_string(numerics.time_step) +
+                       " ms)");
+  }
+} // namespace musculus::fiber

@@ -1,0 +1,111 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+
+namespace musculus::fiber
+{
+  /// Time integration of the semi-discrete cable (SPEC.md section 5).
+  enum class TimeMethod
+  {
+    fast,     ///< operator splitting: vectorized cell step + implicit tridiagonal diffusion step
+    reference ///< CVODE BDF on the whole semi-discrete system (all nodes, all states)
+  };
+
+  /// Operator splitting of the fast path.
+  enum class Splitting
+  {
+    strang, ///< cell(dt/2), diffusion(dt), cell(dt/2): second order
+    godunov ///< cell(dt), diffusion(dt): first order
+  };
+
+  /// Theta scheme of the diffusion step.
+  enum class DiffusionScheme
+  {
+    crank_nicolson, ///< theta = 1/2, second order
+    backward_euler  ///< theta = 1, first order, L-stable
+  };
+
+  /// Mass matrix of the linear finite elements.
+  enum class MassMatrix
+  {
+    consistent, ///< what linear FE give: h/6 [2 1; 1 2] per element
+    lumped      ///< row sums on the diagonal
+  };
+
+  /**
+   * The cable's physical constants (SPEC.md section 5, Table 1 of the original), in musculus units:
+   * mm, ms, mV, mS/mm, uF/mm^2, uA/mm^2.
+   */
+  struct CableProperties
+  {
+    double sigma_i = 0.893; ///< intracellular conductivity (mS/mm)
+    double sigma_e = 0.67;  ///< extracellular conductivity (mS/mm)
+    double A_m     = 50;    ///< surface-to-volume ratio (1/mm)
+    double C_m     = 0.01;  ///< membrane capacitance (uF/mm^2)
+
+    /// Monodomain conductivity \f$\sigma = \sigma_i \sigma_e / (\sigma_i + \sigma_e)\f$ (SPEC.md
+    /// section 5).
+    double sigma() const { return sigma_i * sigma_e / (sigma_i + sigma_e); }
+    /// Diffusion coefficient of \f$ \partial_t V = D \partial_{xx} V + \dots\f$: \f$ D = \sigma /
+    /// (A_m C_m)\f$ (mm^2/ms).
+    double diffusivity() const { return sigma() / (A_m * C_m); }
+  };
+
+  /**
+   * The stimulus at the innervation point (SPEC.md section 5, Decision): on each firing, the
+   * current density @p current (per membrane area) is applied for @p duration over the length @p
+   * length centred on the fibre's midpoint. In the monodomain equation it is the volume current \f$
+   * I_\mathrm{stim} = A_m \, \text{current} \f$.
+   */
+  struct StimulusProtocol
+  {
+    double current  = 400; ///< uA/mm^2 of membrane (40000 uA/cm^2 in cell units)
+    double duration = 0.1; ///< ms
+    double length   = 0.5; ///< mm, centred on the midpoint
+  };
+
+  /// How the semi-discrete cable is integrated in time (SPEC.md section 5).
+  struct NumericalSettings
+  {
+    TimeMethod method         = TimeMethod::fast;
+    Splitting splitting       = Splitting::strang;
+    DiffusionScheme diffusion = DiffusionScheme::crank_nicolson;
+    MassMatrix mass           = MassMatrix::consistent;
+    double time_step = 0.005; ///< splitting step (ms); also the reference path's sampling step
+    /// Largest step of the cell model's fast scheme (ms); each splitting sub-step takes as many as
+    /// needed.
+    double cell_time_step = 0.001;
+    /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
+    std::string cell_scheme = "rush-larsen-heun";
+    /// Splitting step while the fibre is quiescent (ms); equal to time_step switches it off.
+    double rest_time_step = 0.005;
+    /// A fibre is quiescent when no stimulus is near and max |dV/dt| is below this (mV/ms).
+    double rest_threshold = 0.05;
+    double reference_rtol = 1e-6; ///< CVODE relative tolerance
+    double reference_atol = 1e-7; ///< CVODE absolute tolerance (state units)
+    /// dV/dt above which a node is in an upstroke (mV/ms); its maximum marks the upstroke time.
+    double upstroke_threshold = 20;
+  };
+
+  /**
+   * The "Fibres" subsection of the parameter file (SPEC.md section 5): the cable constants per
+   * fibre type, the stimulus, the grid and the time integration.
+   */
+  struct FibreParameters
+  {
+    CableProperties cable;         ///< C_m is the fast-twitch one here; see C_m_fast, C_m_slow
+    double C_m_fast      = 0.01;   ///< uF/mm^2
+    double C_m_slow      = 0.0058; ///< uF/mm^2
+    double points_per_mm = 16;
+    StimulusProtocol stimulus;
+    NumericalSettings numerics;
+
+    /// The cable constants of a fibre type ("fast" or "slow").
+    CableProperties cable_of(const std::string &type) const;
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace musculus::fiber
