@@ -1,5 +1,6 @@
 #include "anatomy/motor_units.h"
 
+#include "io/csv.h"
 #include "io/input_error.h"
 
 #include <deal.II/base/exceptions.h>
@@ -326,5 +327,97 @@ namespace musculus::anatomy
         fibres.fibres[k].motor_unit = pool.motor_unit_of_fibre[k];
         fibres.fibres[k].type       = pool.motor_units[pool.motor_unit_of_fibre[k]].type;
       }
+  }
+
+  void write_fibre_table(const std::string &filename, const FibreSet &fibres)
+  {
+    std::vector<std::vector<double>> rows;
+    rows.reserve(fibres.fibres.size());
+    for (unsigned int k = 0; k < fibres.fibres.size(); ++k)
+      {
+        const Fibre &f      = fibres.fibres[k];
+        const bool assigned = f.motor_unit != static_cast<unsigned int>(-1);
+        rows.push_back({double(k),
+                        assigned ? f.motor_unit + 1.0 : 0.0,
+                        double(type_code(f.type)),
+                        double(f.compartment),
+                        f.arc_length,
+                        f.midpoint[0],
+                        f.midpoint[1],
+                        f.midpoint[2],
+                        double(f.points.size())});
+      }
+    io::write_csv(filename,
+                  {"fibre",
+                   "motor_unit",
+                   "type",
+                   "compartment",
+                   "length_mm",
+                   "midpoint_x_mm",
+                   "midpoint_y_mm",
+                   "midpoint_z_mm",
+                   "n_points"},
+                  rows);
+  }
+
+  void write_motor_unit_table(const std::string &filename, const MotorUnitPool &pool)
+  {
+    std::vector<std::vector<double>> rows;
+    for (unsigned int i = 0; i < pool.motor_units.size(); ++i)
+      {
+        const MotorUnit &mu = pool.motor_units[i];
+        rows.push_back({i + 1.0,
+                        double(type_code(mu.type)),
+                        double(mu.fibres.size()),
+                        mu.territory_centre[0],
+                        mu.territory_centre[1],
+                        mu.territory_centre[2],
+                        mu.radius,
+                        mu.initial_radius,
+                        mu.grew() ? 1.0 : 0.0,
+                        double(mu.n_growth_steps),
+                        double(mu.centre_fibre),
+                        mu.target_distance});
+      }
+    io::write_csv(filename,
+                  {"motor_unit",
+                   "type",
+                   "n_fibres",
+                   "centre_x_mm",
+                   "centre_y_mm",
+                   "centre_z_mm",
+                   "radius_mm",
+                   "initial_radius_mm",
+                   "grew",
+                   "n_growth_steps",
+                   "centre_fibre",
+                   "target_distance_mm"},
+                  rows);
+  }
+
+  void write_fibre_points_table(const std::string &filename,
+                                const FibreSet &fibres,
+                                const std::vector<unsigned int> &motor_units,
+                                const unsigned int stride)
+  {
+    const unsigned int step = std::max(1u, stride);
+    std::vector<std::vector<double>> rows;
+    for (unsigned int k = 0; k < fibres.fibres.size(); ++k)
+      {
+        const Fibre &f = fibres.fibres[k];
+        if (f.motor_unit == static_cast<unsigned int>(-1) ||
+            std::find(motor_units.begin(), motor_units.end(), f.motor_unit + 1) ==
+              motor_units.end())
+          continue;
+        for (unsigned int j = 0; j < f.points.size(); ++j)
+          if (j % step == 0 || j + 1 == f.points.size())
+            rows.push_back({double(k),
+                            f.motor_unit + 1.0,
+                            double(type_code(f.type)),
+                            f.points[j].x[0],
+                            f.points[j].x[1],
+                            f.points[j].x[2]});
+      }
+    io::write_csv(filename, {"fibre", "motor_unit", "type", "x_mm", "y_mm", "z_mm"}, rows);
   }
 } // namespace musculus::anatomy

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 /**
@@ -161,4 +162,38 @@ namespace musculus::anatomy
 
   /// Writes each fibre's MU and type (Fibre::motor_unit, Fibre::type) from @p pool into @p fibres.
   void assign_motor_units(const MotorUnitPool &pool, FibreSet &fibres);
+
+  /// Fibre type as written in tables: 0 slow twitch, 1 fast twitch.
+  inline unsigned int type_code(const FibreType type)
+  {
+    return type == FibreType::slow ? 0 : 1;
+  }
+
+  /**
+   * Writes `fibres.csv` atomically: one row per fibre with the columns
+   * `fibre,motor_unit,type,compartment,length_mm,midpoint_x_mm,midpoint_y_mm,midpoint_z_mm,n_points`.
+   * fibre is the 0-based index in @p fibres (the polyline order of the ParaView fibre file),
+   * motor_unit is 1-based (MU 1 the smallest, as in SPEC.md section 3; 0 if unassigned), type is
+   * type_code().
+   */
+  void write_fibre_table(const std::string &filename, const FibreSet &fibres);
+
+  /**
+   * Writes `motor_units.csv` atomically: one row per MU with the columns
+   * `motor_unit,type,n_fibres,centre_x_mm,centre_y_mm,centre_z_mm,radius_mm,initial_radius_mm,grew,
+   * n_growth_steps,centre_fibre,target_distance_mm` (motor_unit 1-based, type as type_code(), grew
+   * 0/1, centre_fibre the 0-based fibre whose midpoint is C_i, target_distance r_i or -1 when
+   * uniform).
+   */
+  void write_motor_unit_table(const std::string &filename, const MotorUnitPool &pool);
+
+  /**
+   * Writes the grid points of the fibres of the given MUs (1-based numbers; those beyond the pool
+   * are skipped), every @p stride-th point and each fibre's last, as CSV
+   * `fibre,motor_unit,type,x_mm,y_mm,z_mm` (atomic): the input of tools/plot_motor_units.py.
+   */
+  void write_fibre_points_table(const std::string &filename,
+                                const FibreSet &fibres,
+                                const std::vector<unsigned int> &motor_units,
+                                unsigned int stride);
 } // namespace musculus::anatomy

@@ -3,11 +3,13 @@ add_library(musculus_app STATIC
   all_parameters.cc
   parameter_file_options.cc
   print_parameters.cc
+  motor_units.cc
   cell.cc
 )
 add_library(musculus::app ALIAS musculus_app)
 musculus_setup_target(musculus_app SIMD)
 target_link_libraries(musculus_app musculus::io musculus::cell nlohmann_json::nlohmann_json)
+target_link_libraries(musculus_app musculus::anatomy)
 if(TARGET CLI11::CLI11)
   target_link_libraries(musculus_app CLI11::CLI11)
 endif()
@@ -16,3 +18,4 @@ add_executable(musculus main.cc)
 musculus_setup_target(musculus)
 target_link_libraries(musculus musculus::app)
 set_target_properties(musculus PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+set_source_files_properties(motor_units.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")

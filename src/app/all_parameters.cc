@@ -33,11 +33,15 @@ namespace musculus
   void AllParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     GeneralParameters::declare_parameters(prm);
+    anatomy::AnatomyParameters::declare_parameters(prm);
+    anatomy::MotorUnitParameters::declare_parameters(prm);
   }
 
   void AllParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     general.parse_parameters(prm);
+    anatomy.parse_parameters(prm);
+    motor_units.parse_parameters(prm);
   }
 
   AllParameters AllParameters::read(const std::string &filename, const std::vector<std::string> &overrides)

@@ -1,6 +1,8 @@
 #pragma once
 
 #include <deal.II/base/parameter_handler.h>
+#include "anatomy/motor_unit_parameters.h"
+#include "anatomy/parameters.h"
 
 #include <string>
 #include <vector>
@@ -29,6 +31,8 @@ namespace musculus
   struct AllParameters
   {
     GeneralParameters general;
+    anatomy::AnatomyParameters anatomy;
+    anatomy::MotorUnitParameters motor_units;
 
     /// Declares every subsection and entry in @p prm.
     static void declare_parameters(dealii::ParameterHandler &prm);
