@@ -98,6 +98,73 @@ namespace musculus::cell
     }
   } // namespace
 
+  namespace
+  {
+    /// fast_step() with a given workspace (so that repeated single-cell steps do not reallocate
+    /// it).
+    void fast_step(const CellModel &model,
+                   StepWorkspace &ws,
+                   const double t,
+                   const double dt,
+                   const std::size_t n_nodes,
+                   const std::size_t stride,
+                   double *states,
+                   const double *i_app,
+                   const FastScheme scheme)
+    {
+      constexpr std::size_t width = Batch::size;
+      const unsigned int n        = ws.n_states;
+
+      for (std::size_t begin = 0; begin < n_nodes; begin += width)
+        {
+          const std::size_t n_lanes = std::min(width, n_nodes - begin);
+          Batch current(0.0);
+          if (n_lanes == width)
+            {
+              for (unsigned int s = 0; s < n; ++s)
+                ws.y0[s] = Batch::load_unaligned(states + s * stride + begin);
+              if (i_app != nullptr)
+                current = Batch::load_unaligned(i_app + begin);
+            }
+          else
+            {
+              // Remainder: fill the unused lanes with copies of the last node (valid states, so no
+              // spurious NaN or overflow), compute, and store only the valid lanes.
+              alignas(64) double lane[width];
+              for (unsigned int s = 0; s < n; ++s)
+                {
+                  for (std::size_t l = 0; l < width; ++l)
+                    lane[l] = states[s * stride + begin + std::min(l, n_lanes - 1)];
+                  ws.y0[s] = Batch::load_aligned(lane);
+                }
+              if (i_app != nullptr)
+                {
+                  for (std::size_t l = 0; l < width; ++l)
+                    lane[l] = i_app[begin + std::min(l, n_lanes - 1)];
+                  current = Batch::load_aligned(lane);
+                }
+            }
+
+          batch_step(model, t, dt, current, scheme, ws);
+
+          if (n_lanes == width)
+            for (unsigned int s = 0; s < n; ++s)
+              ws.y1[s].store_unaligned(states + s * stride + begin);
+          else
+            {
+              alignas(64) double lane[width];
+              for (unsigned int s = 0; s < n; ++s)
+                {
+                  ws.y1[s].store_aligned(lane);
+                  for (std::size_t l = 0; l < n_lanes; ++l)
+                    states[s * stride + begin + l] = lane[l];
+                }
+            }
+        }
+    }
+
+  } // namespace
+
   void fast_step(const CellModel &model,
                  const double t,
                  const double dt,
@@ -107,56 +174,8 @@ namespace musculus::cell
                  const double *i_app,
                  const FastScheme scheme)
   {
-    constexpr std::size_t width = Batch::size;
     StepWorkspace ws(model);
-    const unsigned int n = ws.n_states;
-
-    for (std::size_t begin = 0; begin < n_nodes; begin += width)
-      {
-        const std::size_t n_lanes = std::min(width, n_nodes - begin);
-        Batch current(0.0);
-        if (n_lanes == width)
-          {
-            for (unsigned int s = 0; s < n; ++s)
-              ws.y0[s] = Batch::load_unaligned(states + s * stride + begin);
-            if (i_app != nullptr)
-              current = Batch::load_unaligned(i_app + begin);
-          }
-        else
-          {
-            // Remainder: fill the unused lanes with copies of the last node (valid states, so no
-            // spurious NaN or overflow), compute, and store only the valid lanes.
-            alignas(64) double lane[width];
-            for (unsigned int s = 0; s < n; ++s)
-              {
-                for (std::size_t l = 0; l < width; ++l)
-                  lane[l] = states[s * stride + begin + std::min(l, n_lanes - 1)];
-                ws.y0[s] = Batch::load_aligned(lane);
-              }
-            if (i_app != nullptr)
-              {
-                for (std::size_t l = 0; l < width; ++l)
-                  lane[l] = i_app[begin + std::min(l, n_lanes - 1)];
-                current = Batch::load_aligned(lane);
-              }
-          }
-
-        batch_step(model, t, dt, current, scheme, ws);
-
-        if (n_lanes == width)
-          for (unsigned int s = 0; s < n; ++s)
-            ws.y1[s].store_unaligned(states + s * stride + begin);
-        else
-          {
-            alignas(64) double lane[width];
-            for (unsigned int s = 0; s < n; ++s)
-              {
-                ws.y1[s].store_aligned(lane);
-                for (std::size_t l = 0; l < n_lanes; ++l)
-                  states[s * stride + begin + l] = lane[l];
-              }
-          }
-      }
+    fast_step(model, ws, t, dt, n_nodes, stride, states, i_app, scheme);
   }
 
   // ---- RushLarsenIntegrator
@@ -181,6 +200,7 @@ namespace musculus::cell
     // steps land exactly on the edges and on t_end).
     std::vector<double> stops = model.own_stimulus_edges(t_begin, t_end);
     stops.push_back(t_end);
+    StepWorkspace ws(model);
     double t = t_begin;
     for (const double stop : stops)
       {
@@ -192,7 +212,7 @@ namespace musculus::cell
         for (long k = 0; k < n_steps; ++k)
           {
             // One cell in every lane: the same kernel as fast_step().
-            fast_step(model, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
+            fast_step(model, ws, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
             ++steps;
           }
         t = stop;

@@ -11,3 +11,19 @@ musculus_add_test(test_shorten_vs_cellml
   LIBS musculus::cellml musculus::cell
   LABELS verification quick
   SIMD)
+
+# The built-in cell models, their integrators and the cell command (helper "cell").
+musculus_add_test(test_cell_model
+  SOURCES cell_model_test.cc
+  LIBS musculus::cell
+  LABELS unit quick
+  SIMD)
+musculus_add_test(test_cell_verification
+  SOURCES shorten_twitch_test.cc fast_scheme_test.cc hodgkin_huxley_test.cc
+  LIBS musculus::cell
+  LABELS verification quick
+  SIMD)
+musculus_add_test(test_cell_command
+  SOURCES cell_command_test.cc
+  LIBS musculus::io
+  LABELS unit quick)

@@ -1,0 +1,115 @@
+/**
+ * `musculus cell` from the command line: output format and bad inputs (issue 2).
+ */
+#include "approx.h"
+
+#include "io/csv.h"
+
+#include <cstdio>
+
+using musculus::testing::program;
+using musculus::testing::run_command;
+
+namespace
+{
+  std::string temp_file(const std::string &name)
+  {
+    return ::testing::TempDir() + "/musculus_cell_" + name;
+  }
+} // namespace
+
+// If this fails, the CSV of a single-cell run is not `t,<state names>` with one row per output
+// time.
+TEST(CellCommand, WritesStatesAsCsv)
+{
+  const std::string file = temp_file("hh.csv");
+  std::string output;
+  ASSERT_EQ(run_command(program() +
+                          " cell --model hodgkin-huxley --duration 20 --output-interval 0.5 "
+                          "--stimulus single --output " +
+                          file,
+                        &output),
+            0)
+    << output;
+  const auto table = musculus::io::read_csv(file);
+  EXPECT_EQ(table.columns, (std::vector<std::string>{"t", "V", "m", "h", "n"}));
+  ASSERT_EQ(table.rows.size(), 41u);
+  EXPECT_EQ(table.rows.back()[0], 20.0);
+  double peak = -100;
+  for (const auto &row : table.rows)
+    peak = std::max(peak, row[1]);
+  EXPECT_GT(peak, 20.0); // the file's pulse at 10 ms fires
+  std::remove(file.c_str());
+}
+
+// If this fails, the Shorten header does not carry the CellML names (vS first, A_1, A_2 present) or
+// --set / --integrator / --relaxation-time are not accepted.
+TEST(CellCommand, ShortenWithOptions)
+{
+  const std::string file = temp_file("shorten.csv");
+  std::string output;
+  ASSERT_EQ(run_command(program() +
+                          " cell --model shorten-slow --duration 1 --output-interval 0.5 "
+                          "--stimulus none --integrator rush-larsen-heun --set g_Na_bar=100 "
+                          "--relaxation-time 1 --output " +
+                          file,
+                        &output),
+            0)
+    << output;
+  const auto table = musculus::io::read_csv(file, {"t", "vS", "vT", "A_1", "A_2", "P_C_SR"});
+  EXPECT_EQ(table.columns.size(), 57u);
+  EXPECT_EQ(table.columns[1], "vS");
+  EXPECT_EQ(table.rows.size(), 3u);
+  std::remove(file.c_str());
+}
+
+namespace
+{
+  /// Runs a command that must fail; returns its output.
+  std::string expect_failure(const std::string &arguments)
+  {
+    std::string output;
+    EXPECT_NE(run_command(program() + " cell " + arguments, &output), 0) << arguments;
+    return output;
+  }
+} // namespace
+
+// If this fails, an unknown model name is not reported clearly (with the valid names).
+TEST(CellCommand, UnknownModel)
+{
+  const auto output = expect_failure("--model shorten-medium --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("unknown cell model 'shorten-medium'"), std::string::npos) << output;
+  EXPECT_NE(output.find("shorten-fast"), std::string::npos) << output;
+}
+
+// If this fails, an unknown --set parameter or a malformed value is accepted or reported unclearly.
+TEST(CellCommand, UnknownParameter)
+{
+  auto output = expect_failure("--set g_Na_typo=1 --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("no parameter 'g_Na_typo'"), std::string::npos) << output;
+  output = expect_failure("--set g_Na_bar=fast --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("is not a number"), std::string::npos) << output;
+}
+
+// If this fails, a negative duration is accepted.
+TEST(CellCommand, NegativeDuration)
+{
+  const auto output = expect_failure("--duration -5 --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("--duration"), std::string::npos) << output;
+}
+
+// If this fails, an output path that cannot be written is not reported (naming the file).
+TEST(CellCommand, UnwritableOutput)
+{
+  const auto output = expect_failure("--duration 1 --output /nonexistent_dir/sub/x.csv");
+  EXPECT_NE(output.find("/nonexistent_dir/sub/x.csv"), std::string::npos) << output;
+}
+
+// If this fails, an unknown integrator or stimulus name is accepted.
+TEST(CellCommand, UnknownIntegratorAndStimulus)
+{
+  auto output = expect_failure("--integrator euler --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("unknown cell integrator"), std::string::npos) << output;
+  output = expect_failure("--stimulus double --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("unknown stimulus"), std::string::npos) << output;
+}
