@@ -177,18 +177,22 @@ namespace musculus::anatomy
     const double size = std::max(1e-12, element.nodes[0].distance(element.nodes[26]));
     const double tol  = 1e-9 * size;
 
+    // Preference: a root (distance <= tol) with det J > 0, then any root, then the nearest point.
+    const auto rank = [&](const InverseMapResult &r) {
+      return r.distance <= tol ? (r.det_J > 0 ? 0 : 1) : 2;
+    };
+    const auto better = [&](const InverseMapResult &a, const InverseMapResult &b) {
+      return rank(a) < rank(b) || (rank(a) == rank(b) && rank(a) == 2 && a.distance < b.distance);
+    };
     InverseMapResult best = solve_from(node_xi(closest));
-    if (best.distance <= tol && best.det_J > 0)
+    if (rank(best) == 0)
       return best;
     for (unsigned int n = 0; n < 27; ++n)
       {
         const InverseMapResult candidate = solve_from(node_xi(n));
-        const bool candidate_good        = candidate.det_J > 0;
-        const bool best_good             = best.det_J > 0;
-        if ((candidate_good && !best_good) ||
-            (candidate_good == best_good && candidate.distance < best.distance - tol))
+        if (better(candidate, best))
           best = candidate;
-        if (best.distance <= tol && best.det_J > 0)
+        if (rank(best) == 0)
           break;
       }
     return best;
@@ -227,18 +231,19 @@ namespace musculus::anatomy
   {
     const auto ab                = in_face_axes(face);
     const dealii::Tensor<2, 3> J = jacobian(element, face_to_cell(face, a, b));
-    dealii::Tensor<1, 3> ta, tb, tn;
+    dealii::Tensor<1, 3> ta, tb;
     for (unsigned int r = 0; r < 3; ++r)
       {
         ta[r] = J[r][ab[0]];
         tb[r] = J[r][ab[1]];
-        tn[r] = J[r][face / 2];
       }
     dealii::Tensor<1, 3> normal = dealii::cross_product_3d(ta, tb);
-    // Orient outwards: along +dx/dxi_n on the xi_n = 1 face, against it on xi_n = 0.
-    const double sense = (face % 2 == 1) ? 1.0 : -1.0;
-    if (sense * (normal * tn) < 0)
-      normal = -normal;
+    // Orient by the reference cell, not by the local dx/dxi_n: (a, b) in increasing axis order is
+    // right-handed with the face axis except for the xi2 faces, and the xi_n = 0 faces point
+    // backwards. For a positively oriented element this is the outward normal, even where the map
+    // folds near an edge (where dx/dxi_n may point the wrong way).
+    const double sense = ((face % 2 == 1) ? 1.0 : -1.0) * (face / 2 == 1 ? -1.0 : 1.0);
+    normal *= sense;
     const double norm = normal.norm();
     return norm > 0 ? normal / norm : normal;
   }
