@@ -1,0 +1,120 @@
+/**
+ * Cell-model throughput (issue 2): right-hand-side evaluations per second per core of Shorten 2007,
+ * scalar (double) vs SIMD batch (cell::Batch, Batch::size cells per call), and node-steps per
+ * second of the fast scheme (fast_step on a structure-of-arrays block of nodes). Single thread.
+ *
+ *   build/bench/bench_cell --benchmark_counters_tabular=true
+ *
+ * The "rhs/s" and "node-steps/s" counters are per core; the SIMD/scalar ratio is
+ * BM_ShortenRhsBatch rhs/s divided by BM_ShortenRhsScalar rhs/s.
+ */
+#include "cell/cell_model.h"
+#include "cell/integrators.h"
+#include "cell/shorten_2007.h"
+
+#include <benchmark/benchmark.h>
+
+using namespace musculus::cell;
+
+namespace
+{
+  /// A state in the middle of a twitch (1 ms after the pulse), so that no kernel branch is trivial.
+  std::vector<double> twitch_state(const CellModel &model_in)
+  {
+    auto model = model_in.clone();
+    model->set_own_stimulus(OwnStimulus::single);
+    CvodeIntegrator cvode;
+    std::vector<double> y = model->initial_state();
+    cvode.advance(*model, 0.0, 1.0, 0.0, y);
+    return y;
+  }
+} // namespace
+
+static void BM_ShortenRhsScalar(benchmark::State &state)
+{
+  const auto model      = make_cell_model("shorten-fast");
+  std::vector<double> y = twitch_state(*model);
+  std::vector<double> dydt(y.size());
+  for (auto _ : state)
+    {
+      model->rhs(0.0, y.data(), 0.0, dydt.data());
+      benchmark::DoNotOptimize(dydt.data());
+      benchmark::ClobberMemory();
+    }
+  state.counters["rhs/s"] = benchmark::Counter(state.iterations(), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ShortenRhsScalar);
+
+static void BM_ShortenRhsBatch(benchmark::State &state)
+{
+  const auto model = make_cell_model("shorten-fast");
+  const auto y0    = twitch_state(*model);
+  std::vector<Batch> y(y0.size()), dydt(y0.size());
+  for (std::size_t s = 0; s < y0.size(); ++s)
+    y[s] = Batch(y0[s]);
+  const Batch i_app(0.0);
+  for (auto _ : state)
+    {
+      model->rhs_batch(0.0, y.data(), i_app, dydt.data());
+      benchmark::DoNotOptimize(dydt.data());
+      benchmark::ClobberMemory();
+    }
+  state.counters["rhs/s"] =
+    benchmark::Counter(state.iterations() * Batch::size, benchmark::Counter::kIsRate);
+  state.counters["lanes"] = Batch::size;
+}
+BENCHMARK(BM_ShortenRhsBatch);
+
+/// rhs_batch with the Rush–Larsen coefficients, as the fast scheme calls it.
+static void BM_ShortenRhsBatchWithCoefficients(benchmark::State &state)
+{
+  const auto model = make_cell_model("shorten-fast");
+  const auto y0    = twitch_state(*model);
+  std::vector<Batch> y(y0.size()), dydt(y0.size()), a(y0.size());
+  for (std::size_t s = 0; s < y0.size(); ++s)
+    y[s] = Batch(y0[s]);
+  const Batch i_app(0.0);
+  for (auto _ : state)
+    {
+      model->rhs_batch(0.0, y.data(), i_app, dydt.data(), a.data());
+      benchmark::DoNotOptimize(dydt.data());
+      benchmark::DoNotOptimize(a.data());
+      benchmark::ClobberMemory();
+    }
+  state.counters["rhs/s"] =
+    benchmark::Counter(state.iterations() * Batch::size, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ShortenRhsBatchWithCoefficients);
+
+/// One fast step (default scheme and step) of n nodes stored structure of arrays.
+static void BM_ShortenFastStep(benchmark::State &state)
+{
+  const auto model          = make_cell_model("shorten-fast");
+  const auto y0             = twitch_state(*model);
+  const std::size_t n_nodes = state.range(0);
+  const std::size_t stride  = (n_nodes + Batch::size - 1) / Batch::size * Batch::size;
+  std::vector<double> states(y0.size() * stride), i_app(n_nodes, 0.0);
+  for (std::size_t s = 0; s < y0.size(); ++s)
+    for (std::size_t i = 0; i < stride; ++i)
+      states[s * stride + i] = y0[s];
+  std::vector<double> fresh = states;
+  double t                  = 0.0;
+  for (auto _ : state)
+    {
+      fast_step(*model, t, default_fast_dt, n_nodes, stride, states.data(), i_app.data());
+      benchmark::DoNotOptimize(states.data());
+      t += default_fast_dt;
+      if (t > 5.0) // stay inside a realistic range of states
+        {
+          state.PauseTiming();
+          states = fresh;
+          t      = 0.0;
+          state.ResumeTiming();
+        }
+    }
+  state.counters["node-steps/s"] =
+    benchmark::Counter(state.iterations() * n_nodes, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_ShortenFastStep)->Arg(8)->Arg(513)->Arg(4096);
+
+BENCHMARK_MAIN();
