@@ -5,11 +5,14 @@ add_library(musculus_app STATIC
   print_parameters.cc
   motor_units.cc
   cell.cc
+  mechanics.cc
 )
 add_library(musculus::app ALIAS musculus_app)
 musculus_setup_target(musculus_app SIMD)
 target_link_libraries(musculus_app musculus::io musculus::cell nlohmann_json::nlohmann_json)
 target_link_libraries(musculus_app musculus::anatomy)
+target_link_libraries(musculus_app musculus::mechanics)
+set_source_files_properties(mechanics.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
 if(TARGET CLI11::CLI11)
   target_link_libraries(musculus_app CLI11::CLI11)
 endif()

@@ -35,6 +35,7 @@ namespace musculus
     GeneralParameters::declare_parameters(prm);
     anatomy::AnatomyParameters::declare_parameters(prm);
     anatomy::MotorUnitParameters::declare_parameters(prm);
+    mechanics::MechanicsParameters::declare_parameters(prm);
   }
 
   void AllParameters::parse_parameters(dealii::ParameterHandler &prm)
@@ -42,6 +43,7 @@ namespace musculus
     general.parse_parameters(prm);
     anatomy.parse_parameters(prm);
     motor_units.parse_parameters(prm);
+    mechanics.parse_parameters(prm);
   }
 
   AllParameters AllParameters::read(const std::string &filename, const std::vector<std::string> &overrides)

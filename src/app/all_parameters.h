@@ -1,5 +1,7 @@
 #pragma once
 
+#include "mechanics/parameters.h"
+
 #include <deal.II/base/parameter_handler.h>
 #include "anatomy/motor_unit_parameters.h"
 #include "anatomy/parameters.h"
@@ -33,6 +35,7 @@ namespace musculus
     GeneralParameters general;
     anatomy::AnatomyParameters anatomy;
     anatomy::MotorUnitParameters motor_units;
+    mechanics::MechanicsParameters mechanics;
 
     /// Declares every subsection and entry in @p prm.
     static void declare_parameters(dealii::ParameterHandler &prm);

@@ -15,6 +15,7 @@
 namespace musculus::app
 {
   void add_print_parameters_command(CLI::App &program);
+  void add_mechanics_command(CLI::App &program);
   void add_motor_units_command(CLI::App &program);
   void add_cell_command(CLI::App &program);
 

@@ -22,6 +22,7 @@ int main(int argc, char **argv)
   program.set_help_all_flag("--help-all", "Print the help of every subcommand");
 
   musculus::app::add_print_parameters_command(program);
+  musculus::app::add_mechanics_command(program);
   musculus::app::add_motor_units_command(program);
   musculus::app::add_cell_command(program);
 

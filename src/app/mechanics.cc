@@ -1,0 +1,247 @@
+/**
+ * `musculus mechanics`: the muscle under a prescribed uniform activation alpha (constant or a table
+ * alpha(t)), isometric or with a prescribed displacement of the second attachment (SPEC.md section
+ * 7): force.csv, a ParaView time series, and optionally a force-length study (CSV + PNG).
+ */
+#include "anatomy/geometry.h"
+#include "app/commands.h"
+#include "io/atomic_file.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+#include "mechanics/geometry.h"
+#include "mechanics/parameters.h"
+#include "mechanics/solver.h"
+
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+#ifndef MUSCULUS_TOOLS_DIR
+#  define MUSCULUS_TOOLS_DIR "tools"
+#endif
+
+namespace musculus::app
+{
+  namespace
+  {
+    struct MechanicsOptions
+    {
+      ParameterFileOptions parameters;
+      std::string output_dir = "output/mechanics";
+      bool no_plot           = false;
+    };
+
+    /// alpha(t) from a t_ms,alpha table: linear interpolation, constant beyond the ends.
+    class ActivationSchedule
+    {
+    public:
+      ActivationSchedule(const mechanics::MechanicsParameters &p)
+          : constant(p.alpha)
+      {
+        if (p.activation_table.empty())
+          return;
+        const auto table = io::read_csv(p.activation_table, {"t_ms", "alpha"});
+        const auto it = table.column("t_ms"), ia = table.column("alpha");
+        for (std::size_t r = 0; r < table.rows.size(); ++r)
+          {
+            const double t = table.rows[r][it], a = table.rows[r][ia];
+            if (a < 0.0 || a > 1.0 || (!times.empty() && t <= times.back()))
+              throw InputError(
+                "activation table '" + p.activation_table + "', data row " + std::to_string(r + 1) +
+                ": expected increasing t_ms and alpha in [0, 1] (Mechanics/Activation table)");
+            times.push_back(t);
+            alphas.push_back(a);
+          }
+        if (times.empty())
+          throw InputError("activation table '" + p.activation_table + "' has no rows");
+      }
+
+      double operator()(const double t) const
+      {
+        if (times.empty())
+          return constant;
+        if (t <= times.front())
+          return alphas.front();
+        for (std::size_t i = 1; i < times.size(); ++i)
+          if (t <= times[i])
+            return alphas[i - 1] +
+                   (alphas[i] - alphas[i - 1]) * (t - times[i - 1]) / (times[i] - times[i - 1]);
+        return alphas.back();
+      }
+
+    private:
+      double constant;
+      std::vector<double> times, alphas;
+    };
+
+    /// The muscle of the run: the Anatomy mesh (file or TA template) or the generated block.
+    anatomy::MuscleMesh make_mesh(const AllParameters &all, const std::string &parameter_file)
+    {
+      const auto &p = all.mechanics;
+      if (p.mesh_source == "anatomy")
+        return anatomy::build_muscle_mesh(
+          all.anatomy,
+          "",
+          parameter_file.empty() ? ""
+                                 : std::filesystem::path(parameter_file).parent_path().string());
+      const dealii::Point<3> size(p.block_size_mm[0], p.block_size_mm[1], p.block_size_mm[2]);
+      return mechanics::make_block_mesh(
+        size,
+        {{p.block_elements[0], p.block_elements[1], p.block_elements[2]}},
+        p.block_bulge > 0 ? mechanics::fusiform(size, p.block_bulge)
+                          : std::function<dealii::Point<3>(const dealii::Point<3> &)>());
+    }
+
+    std::string shell_quote(const std::string &s)
+    {
+      std::string out = "'";
+      for (const char c : s)
+        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+      return out + "'";
+    }
+
+    void run(const MechanicsOptions &options)
+    {
+      const AllParameters all = options.parameters.read();
+      const auto &p           = all.mechanics;
+      const MPI_Comm comm     = MPI_COMM_WORLD;
+      const bool root         = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+      if (p.activation_model != "prescribed")
+        throw InputError(
+          "Mechanics/Activation model = " + p.activation_model +
+          ": `musculus mechanics` runs the prescribed activation alpha; the multi-scale law "
+          "is driven by the coupled simulation (SPEC.md section 10)");
+      const ActivationSchedule alpha(p);
+      const mechanics::MaterialConstants constants = mechanics::MaterialConstants::from(p);
+      mechanics::SolverSettings settings           = mechanics::SolverSettings::from(p);
+      const std::string dir                        = options.output_dir;
+      io::create_directories(dir);
+
+      const anatomy::MuscleMesh mesh = make_mesh(all, options.parameters.filename);
+      mechanics::QuasiStaticSolver solver(mesh, constants, settings, comm);
+      solver.set_attachment_displacement(p.prescribed_displacement_mm);
+      if (root)
+        std::cout << "musculus mechanics: " << mesh.source << ", " << solver.n_active_cells()
+                  << " cells, " << solver.n_dofs() << " DoFs (Q2-Q1), "
+                  << dealii::Utilities::MPI::n_mpi_processes(comm) << " process(es); muscle length "
+                  << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
+                  << " mm, attachment areas " << solver.attachment_area(0) << ", "
+                  << solver.attachment_area(1) << " mm^2" << std::endl;
+
+      std::unique_ptr<io::CsvWriter> csv;
+      if (root)
+        csv = std::make_unique<io::CsvWriter>(dir + "/force.csv",
+                                              std::vector<std::string>{"t_ms",
+                                                                       "force_N",
+                                                                       "force_2_N",
+                                                                       "magnitude_N",
+                                                                       "magnitude_2_N",
+                                                                       "force_x_N",
+                                                                       "force_y_N",
+                                                                       "force_z_N",
+                                                                       "force_2_x_N",
+                                                                       "force_2_y_N",
+                                                                       "force_2_z_N",
+                                                                       "alpha",
+                                                                       "newton_iterations"});
+      std::vector<std::pair<double, std::string>> pvd;
+      const unsigned int n_steps =
+        static_cast<unsigned int>(std::floor(p.end_time_ms / p.time_step_ms + 1e-9));
+      for (unsigned int step = 0; step <= n_steps; ++step)
+        {
+          const double t = step * p.time_step_ms;
+          const double a = alpha(t);
+          solver.set_uniform_activation(mechanics::ActiveState{a, 0, 0, 0});
+          solver.solve(); // a SolverError leaves force.csv and the .pvd with every completed step
+          const auto f = solver.attachment_forces();
+          if (root)
+            csv->write_row({t,
+                            f[0].along_line,
+                            f[1].along_line,
+                            f[0].magnitude,
+                            f[1].magnitude,
+                            f[0].vector[0],
+                            f[0].vector[1],
+                            f[0].vector[2],
+                            f[1].vector[0],
+                            f[1].vector[1],
+                            f[1].vector[2],
+                            a,
+                            double(solver.n_newton_iterations())});
+          pvd.emplace_back(t, solver.write_vtu(dir, "mechanics", step));
+          if (root)
+            {
+              io::AtomicFile file(dir + "/mechanics.pvd");
+              dealii::DataOutBase::write_pvd_record(file.stream(), pvd);
+              file.commit();
+              std::cout << "  t = " << std::setw(8) << t << " ms  alpha = " << std::setw(6) << a
+                        << "  force = " << std::setprecision(6) << f[0].along_line
+                        << " N (other end " << f[1].along_line << " N), "
+                        << solver.n_newton_iterations() << " Newton iterations" << std::endl;
+            }
+        }
+      if (root)
+        std::cout << "  wrote " << dir << "/force.csv, mechanics.pvd" << std::endl;
+
+      if (p.force_length_stretches.empty())
+        return;
+      // Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
+      // each length; active = total - passive. Lengths relative to the centroid distance of the
+      // attachments.
+      const double length = solver.attachment_centroid(0).distance(solver.attachment_centroid(1));
+      std::vector<std::vector<double>> rows;
+      for (const double stretch : p.force_length_stretches)
+        {
+          solver.set_attachment_displacement((stretch - 1.0) * length);
+          solver.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
+          solver.solve();
+          const double passive = solver.attachment_forces()[0].along_line;
+          solver.set_uniform_activation(mechanics::ActiveState{p.alpha, 0, 0, 0});
+          solver.solve();
+          const double total = solver.attachment_forces()[0].along_line;
+          rows.push_back({stretch, stretch * length, passive, total, total - passive});
+          if (root)
+            std::cout << "  force-length: stretch " << stretch << "  passive " << passive
+                      << " N  total " << total << " N" << std::endl;
+        }
+      if (!root)
+        return;
+      io::write_csv(dir + "/force_length.csv",
+                    {"stretch", "length_mm", "passive_force_N", "total_force_N", "active_force_N"},
+                    rows);
+      std::cout << "  wrote " << dir << "/force_length.csv" << std::endl;
+      if (options.no_plot)
+        return;
+      const std::string command =
+        "python3 " + shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_force_length.py") + " " +
+        shell_quote(dir + "/force_length.csv") + " " + shell_quote(dir + "/force_length.png");
+      if (std::system(command.c_str()) != 0)
+        std::cerr << "musculus mechanics: warning: the force-length plot was not written ("
+                  << command << " failed); the CSV is complete" << std::endl;
+      else
+        std::cout << "  wrote " << dir << "/force_length.png" << std::endl;
+    }
+  } // namespace
+
+  void add_mechanics_command(CLI::App &program)
+  {
+    auto *command =
+      program.add_subcommand("mechanics",
+                             "Quasi-static muscle mechanics under a prescribed activation (SPEC.md "
+                             "section 7): force.csv, ParaView "
+                             "series, optional force-length study. Runs in parallel under mpirun.");
+    auto options = std::make_shared<MechanicsOptions>();
+    options->parameters.add_to(*command);
+    command->add_option("--output-dir,-o", options->output_dir, "Output directory")
+      ->capture_default_str();
+    command->add_flag("--no-plot",
+                      options->no_plot,
+                      "Do not call python3 for the force-length PNG");
+    command->callback([options]() { run(*options); });
+  }
+} // namespace musculus::app

@@ -1,0 +1,11 @@
+# Continuum mechanics (SPEC.md sections 7-8): the muscle material law, the quasi-static Q2-Q1 solver,
+# attachment forces. Only dim = 3 is compiled.
+add_library(musculus_mechanics STATIC
+  parameters.cc
+  material.cc
+  geometry.cc
+  solver.cc
+)
+add_library(musculus::mechanics ALIAS musculus_mechanics)
+musculus_setup_target(musculus_mechanics)
+target_link_libraries(musculus_mechanics musculus::io)

@@ -1,0 +1,205 @@
+#include "mechanics/parameters.h"
+
+#include <deal.II/base/utilities.h>
+
+namespace musculus::mechanics
+{
+  namespace
+  {
+    std::vector<double> doubles(const std::string &text)
+    {
+      return dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text));
+    }
+  } // namespace
+
+  void MechanicsParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using namespace dealii;
+    prm.enter_subsection("Mechanics");
+    prm.declare_entry("c1",
+                      "6.352e-10",
+                      Patterns::Double(),
+                      "Mooney-Rivlin constant c1 in S = c1 I + c2 (I1 I - C) - ... (kPa, must be > "
+                      "0). SPEC.md section 7.");
+    prm.declare_entry("c2",
+                      "3.627",
+                      Patterns::Double(),
+                      "Mooney-Rivlin constant c2 (kPa, must be > 0). SPEC.md section 7.");
+    prm.declare_entry(
+      "Sigma pass ff",
+      "0.03",
+      Patterns::Double(),
+      "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
+    prm.declare_entry(
+      "Sigma ten ff",
+      "0.03",
+      Patterns::Double(),
+      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0). SPEC.md sections 7, 8.");
+    prm.declare_entry(
+      "Optimal stretch",
+      "1",
+      Patterns::Double(),
+      "lambda_opt in x = lambda/lambda_opt of f_active (1, > 0). SPEC.md section 7.");
+    prm.declare_entry(
+      "Active force-length coefficients",
+      "-6.25, 12.5, -5.25",
+      Patterns::List(Patterns::Double(), 3, 3),
+      "a2, a1, a0 of f_active(x) = max(0, a2 x^2 + a1 x + a0) (1). SPEC.md section 7.");
+    prm.declare_entry("Active force-length range",
+                      "0.6, 1.4",
+                      Patterns::List(Patterns::Double(0), 2, 2),
+                      "f_active is zero outside xmin <= x <= xmax (1). SPEC.md section 7.");
+    prm.declare_entry("Passive force-length scale",
+                      "0.05",
+                      Patterns::Double(0),
+                      "f_passive(lambda) = scale (exp(rate (lambda - 1)) - 1) for lambda > 1 (1). "
+                      "SPEC.md section 7.");
+    prm.declare_entry("Passive force-length rate",
+                      "6.6",
+                      Patterns::Double(0),
+                      "The rate in f_passive (1). SPEC.md section 7.");
+
+    prm.declare_entry(
+      "Activation model",
+      "prescribed",
+      Patterns::Selection("prescribed|multiscale"),
+      "prescribed: S_active = alpha (sigma_ten^ff/I4) f_active a0 (x) a0 with a given alpha; "
+      "multiscale: from the cell states A_1, A_2 (SPEC.md section 8).");
+    prm.declare_entry("Activation",
+                      "1",
+                      Patterns::Double(0, 1),
+                      "Uniform prescribed activation alpha (1) when no activation table is given. "
+                      "SPEC.md section 7.");
+    prm.declare_entry("Activation table",
+                      "",
+                      Patterns::Anything(),
+                      "CSV file with columns t_ms,alpha (linear interpolation, constant beyond the "
+                      "ends); empty: constant Activation.");
+    prm.declare_entry("Troponin concentration",
+                      "140",
+                      Patterns::Double(),
+                      "c_trop = T_tot of the cell model (uM, > 0). SPEC.md section 8.");
+    prm.declare_entry("A2 max",
+                      "",
+                      Patterns::List(Patterns::Double(0)),
+                      "A_2^max per fibre type (uM), in fibre-type order (slow, fast); empty: "
+                      "computed by the coupling. SPEC.md section 8.");
+    prm.declare_entry(
+      "A2 rest",
+      "",
+      Patterns::List(Patterns::Double(0)),
+      "A_2 at rest per fibre type (uM), used with Subtract resting A2. SPEC.md section 8.");
+    prm.declare_entry("Subtract resting A2",
+                      "false",
+                      Patterns::Bool(),
+                      "Use (A_2 - A_2^rest)/(A_2^max - A_2^rest) instead of A_2/A_2^max in the "
+                      "active term. SPEC.md section 8.");
+
+    prm.declare_entry(
+      "Global refinements",
+      "0",
+      Patterns::Integer(0, 6),
+      "Uniform refinements of the muscle mesh (each element split in 8 per refinement).");
+    prm.declare_entry(
+      "Newton tolerance",
+      "1e-10",
+      Patterns::Double(1e-16, 1e-2),
+      "Newton stops when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3 (sigma_ref the largest "
+      "material stress constant, L the mesh size) (1). SPEC.md section 7.");
+    prm.declare_entry("Max Newton iterations",
+                      "25",
+                      Patterns::Integer(1, 1000),
+                      "Newton iterations per load step before the step is halved.");
+    prm.declare_entry("Max step halvings",
+                      "6",
+                      Patterns::Integer(0, 30),
+                      "How often a load step that fails to converge is halved before the solve "
+                      "stops with an error.");
+    prm.declare_entry("Line search",
+                      "true",
+                      Patterns::Bool(),
+                      "Backtracking line search on the residual norm in each Newton step.");
+
+    prm.declare_entry("Prescribed displacement",
+                      "0",
+                      Patterns::Double(),
+                      "Displacement of the second attachment along the line of action (mm; > 0 "
+                      "lengthens); 0: isometric. SPEC.md section 7.");
+
+    prm.declare_entry(
+      "Mesh",
+      "anatomy",
+      Patterns::Selection("anatomy|block"),
+      "The muscle of `musculus mechanics`: anatomy = the mesh of the Anatomy subsection (a file or "
+      "the built-in TA template); block = the generated block below (SPEC.md section 1).");
+    prm.declare_entry("Block size",
+                      "40, 10, 10",
+                      Patterns::List(Patterns::Double(0), 3, 3),
+                      "Length, width and height of the generated muscle block (mm), used when no "
+                      "muscle mesh is given; fibres along its length.");
+    prm.declare_entry("Block elements",
+                      "4, 1, 1",
+                      Patterns::List(Patterns::Integer(1, 1000), 3, 3),
+                      "Elements of the generated block along length, width, height.");
+    prm.declare_entry("Block bulge",
+                      "0",
+                      Patterns::Double(0, 2),
+                      "Fusiform shape of the generated block: cross-section scaled by 1 + bulge "
+                      "sin(pi x / L) (1).");
+
+    prm.declare_entry("End time",
+                      "0",
+                      Patterns::Double(0),
+                      "End of the time series of `musculus mechanics` (ms); 0: one solve.");
+    prm.declare_entry("Time step",
+                      "1",
+                      Patterns::Double(1e-6),
+                      "Mechanics increment (ms). SPEC.md section 10.");
+    prm.declare_entry("Force-length stretches",
+                      "",
+                      Patterns::List(Patterns::Double(0.1, 3)),
+                      "Muscle lengths relative to the rest length for the force-length study "
+                      "(passive and active isometric force); empty: no study. SPEC.md section 7.");
+    prm.leave_subsection();
+  }
+
+  void MechanicsParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Mechanics");
+    c1_kPa                     = prm.get_double("c1");
+    c2_kPa                     = prm.get_double("c2");
+    sigma_pass_MPa             = prm.get_double("Sigma pass ff");
+    sigma_ten_MPa              = prm.get_double("Sigma ten ff");
+    lambda_opt                 = prm.get_double("Optimal stretch");
+    f_active_coefficients      = doubles(prm.get("Active force-length coefficients"));
+    const auto range           = doubles(prm.get("Active force-length range"));
+    f_active_min_x             = range[0];
+    f_active_max_x             = range[1];
+    f_passive_scale            = prm.get_double("Passive force-length scale");
+    f_passive_rate             = prm.get_double("Passive force-length rate");
+    activation_model           = prm.get("Activation model");
+    alpha                      = prm.get_double("Activation");
+    activation_table           = prm.get("Activation table");
+    c_trop_uM                  = prm.get_double("Troponin concentration");
+    A2_max_uM                  = doubles(prm.get("A2 max"));
+    A2_rest_uM                 = doubles(prm.get("A2 rest"));
+    subtract_rest_A2           = prm.get_bool("Subtract resting A2");
+    refinements                = prm.get_integer("Global refinements");
+    newton_tolerance           = prm.get_double("Newton tolerance");
+    max_newton_iterations      = prm.get_integer("Max Newton iterations");
+    max_step_halvings          = prm.get_integer("Max step halvings");
+    line_search                = prm.get_bool("Line search");
+    prescribed_displacement_mm = prm.get_double("Prescribed displacement");
+    mesh_source                = prm.get("Mesh");
+    block_size_mm              = doubles(prm.get("Block size"));
+    block_elements.clear();
+    for (const int n : dealii::Utilities::string_to_int(
+           dealii::Utilities::split_string_list(prm.get("Block elements"))))
+      block_elements.push_back(n);
+    block_bulge            = prm.get_double("Block bulge");
+    end_time_ms            = prm.get_double("End time");
+    time_step_ms           = prm.get_double("Time step");
+    force_length_stretches = doubles(prm.get("Force-length stretches"));
+    prm.leave_subsection();
+  }
+} // namespace musculus::mechanics

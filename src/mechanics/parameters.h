@@ -1,0 +1,67 @@
+#pragma once
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <string>
+#include <vector>
+
+namespace musculus::mechanics
+{
+  /**
+   * The "Mechanics" subsection: material constants of the muscle law (SPEC.md sections 7, 8), the
+   * Newton solver, the boundary conditions, the generated test block and the run of `musculus
+   * mechanics`. Material constants are read in the units SPEC.md quotes them in (c1, c2 in kPa;
+   * fibre stresses in MPa) and converted to MPa in one place, MaterialConstants::from().
+   */
+  struct MechanicsParameters
+  {
+    // Material (SPEC.md section 7)
+    double c1_kPa         = 6.352e-10;                             ///< Mooney-Rivlin c1 (kPa)
+    double c2_kPa         = 3.627;                                 ///< Mooney-Rivlin c2 (kPa)
+    double sigma_pass_MPa = 0.03;                                  ///< sigma_pass^ff (MPa)
+    double sigma_ten_MPa  = 0.03;                                  ///< sigma_ten^ff (MPa)
+    double lambda_opt     = 1.0;                                   ///< optimal fibre stretch
+    std::vector<double> f_active_coefficients{-6.25, 12.5, -5.25}; ///< a2, a1, a0 of f_active(x)
+    double f_active_min_x  = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
+    double f_active_max_x  = 1.4;  ///< f_active = 0 above this x
+    double f_passive_scale = 0.05; ///< f_passive = scale (exp(rate (lambda-1)) - 1)
+    double f_passive_rate  = 6.6;
+
+    // Activation (SPEC.md sections 7, 8)
+    std::string activation_model =
+      "prescribed";                 ///< "prescribed" (alpha) or "multiscale" (A_1, A_2)
+    double alpha = 1.0;             ///< uniform activation in [0,1]
+    std::string activation_table;   ///< CSV t_ms,alpha (empty: constant alpha)
+    double c_trop_uM = 140.0;       ///< total troponin (uM)
+    std::vector<double> A2_max_uM;  ///< A_2^max per fibre type (uM)
+    std::vector<double> A2_rest_uM; ///< A_2^rest per fibre type (uM)
+    bool subtract_rest_A2 = false;  ///< use (A_2-A_2^rest)/(A_2^max-A_2^rest)
+
+    // Solver
+    unsigned int refinements           = 0;
+    double newton_tolerance            = 1e-10;
+    unsigned int max_newton_iterations = 25;
+    unsigned int max_step_halvings     = 6;
+    bool line_search                   = true;
+
+    // Boundary conditions
+    double prescribed_displacement_mm = 0.0; ///< of the second attachment along the line of action
+
+    // Mesh: "anatomy" (the Anatomy subsection: a read mesh or the TA template) or "block"
+    // (generated)
+    std::string mesh_source = "anatomy";
+
+    // Generated block
+    std::vector<double> block_size_mm{40.0, 10.0, 10.0};
+    std::vector<unsigned int> block_elements{4, 1, 1};
+    double block_bulge = 0.0; ///< fusiform: cross-section scaled by 1+bulge*sin(pi x/L)
+
+    // Run of `musculus mechanics`
+    double end_time_ms  = 0.0;
+    double time_step_ms = 1.0;
+    std::vector<double> force_length_stretches; ///< muscle lengths / rest length for the study
+
+    static void declare_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm);
+  };
+} // namespace musculus::mechanics

@@ -1,0 +1,843 @@
+#include "mechanics/solver.h"
+
+#include "io/input_error.h"
+#include "mechanics/geometry.h"
+#include "mechanics/parameters.h"
+
+#include <deal.II/base/function.h>
+#include <deal.II/base/geometry_info.h>
+#include <deal.II/base/index_set.h>
+#include <deal.II/base/quadrature_lib.h>
+#include <deal.II/distributed/tria.h>
+#include <deal.II/dofs/dof_handler.h>
+#include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_q.h>
+#include <deal.II/fe/fe_system.h>
+#include <deal.II/fe/fe_values.h>
+#include <deal.II/fe/mapping_q_cache.h>
+#include <deal.II/lac/affine_constraints.h>
+#include <deal.II/lac/dynamic_sparsity_pattern.h>
+#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/petsc_sparse_matrix.h>
+#include <deal.II/lac/petsc_vector.h>
+#include <deal.II/lac/solver_control.h>
+#include <deal.II/lac/sparsity_tools.h>
+#include <deal.II/numerics/data_out.h>
+#include <deal.II/numerics/vector_tools_boundary.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+
+namespace musculus::mechanics
+{
+  using namespace dealii;
+
+  SolverSettings SolverSettings::from(const MechanicsParameters &p)
+  {
+    SolverSettings s;
+    s.refinements           = p.refinements;
+    s.newton_tolerance      = p.newton_tolerance;
+    s.max_newton_iterations = p.max_newton_iterations;
+    s.max_step_halvings     = p.max_step_halvings;
+    s.line_search           = p.line_search;
+    return s;
+  }
+
+  namespace
+  {
+    /// Position of a (possibly refined) cell inside its coarse cell: unit coordinates origin + size
+    /// * x.
+    struct SubBox
+    {
+      unsigned int coarse;
+      Point<3> origin;
+      double size = 1.0;
+    };
+
+    SubBox sub_box(const Triangulation<3>::cell_iterator &cell)
+    {
+      // Children of an isotropically refined hex are numbered like its vertices: bit d = upper half
+      // in d.
+      std::vector<unsigned int> children;
+      Triangulation<3>::cell_iterator c = cell;
+      for (; c->level() > 0; c = c->parent())
+        {
+          const auto parent = c->parent();
+          for (unsigned int i = 0; i < parent->n_children(); ++i)
+            if (parent->child(i) == c)
+              children.push_back(i);
+        }
+      SubBox box;
+      box.coarse = c->index();
+      for (auto i = children.rbegin(); i != children.rend(); ++i)
+        {
+          box.size *= 0.5;
+          for (unsigned int d = 0; d < 3; ++d)
+            if (*i & (1u << d))
+              box.origin[d] += box.size;
+        }
+      return box;
+    }
+
+    /// A vector function from a std::function displacement (pressure component zero).
+    class DisplacementFunction : public Function<3>
+    {
+    public:
+      explicit DisplacementFunction(const std::function<Tensor<1, 3>(const Point<3> &)> &f)
+          : Function<3>(4)
+          , f(f)
+      {
+      }
+      double value(const Point<3> &X, const unsigned int component) const override
+      {
+        return (component < 3 && f) ? f(X)[component] : 0.0;
+      }
+
+    private:
+      std::function<Tensor<1, 3>(const Point<3> &)> f;
+    };
+  } // namespace
+
+  struct QuasiStaticSolver::Impl
+  {
+    MPI_Comm comm;
+    MuscleMaterial material;
+    SolverSettings settings;
+    std::vector<anatomy::Element> elements;
+    /// Per coarse cell: element coordinates of each deal.II vertex (the cell's map to the element).
+    std::vector<std::array<Point<3>, 8>> corner_xi;
+    parallel::distributed::Triangulation<3> tria;
+    FESystem<3> fe;
+    DoFHandler<3> dof_handler;
+    MappingQCache<3> mapping;
+    QGauss<3> quadrature;
+    IndexSet owned, relevant, owned_pressure;
+    AffineConstraints<double> constraints;
+    std::map<types::global_dof_index, double> dirichlet_targets;
+    std::vector<DirichletCondition> conditions;
+    bool pin_pressure = false;
+    double pin_value  = 0.0;
+
+    PETScWrappers::MPI::SparseMatrix jacobian;
+    PETScWrappers::MPI::Vector solution;      // ghosted
+    PETScWrappers::MPI::Vector converged;     // owned: last converged state
+    PETScWrappers::MPI::Vector residual;      // owned, constrained rows zero
+    PETScWrappers::MPI::Vector full_residual; // owned, no constraints applied
+
+    std::vector<DoFHandler<3>::active_cell_iterator> cells; // locally owned, in this order
+    std::vector<GaussPoint> points;
+    std::vector<Tensor<1, 3>> a0;
+    std::vector<ActiveState> active_target, active_converged, active_now;
+
+    std::array<std::array<IndexSet, 3>, 2> attachment_dofs;
+    std::array<Point<3>, 2> centroid;
+    std::array<double, 2> area{{0, 0}};
+    double total_volume = 0;
+    double scale_u = 1, scale_p = 1;
+    double norm_u = 0, norm_p = 0;
+    std::vector<double> history;
+    unsigned int iterations = 0;
+
+    Impl(const anatomy::MuscleMesh &mesh,
+         const MaterialConstants &constants,
+         const SolverSettings &s,
+         MPI_Comm c)
+        : comm(c)
+        , material(constants)
+        , settings(s)
+        , elements(mesh.elements)
+        , tria(c)
+        , fe(FE_Q<3>(2), 3, FE_Q<3>(1), 1)
+        , mapping(2)
+        , quadrature(3)
+    {
+      check_and_copy_mesh(mesh);
+      tria.refine_global(settings.refinements);
+      dof_handler.reinit(tria);
+      dof_handler.distribute_dofs(fe);
+      owned = dof_handler.locally_owned_dofs();
+      DoFTools::extract_locally_relevant_dofs(dof_handler, relevant);
+      owned_pressure =
+        DoFTools::extract_dofs(dof_handler, ComponentMask({false, false, false, true})) & owned;
+      init_mapping();
+      init_points();
+      init_attachments();
+      solution.reinit(owned, relevant, comm);
+      converged.reinit(owned, comm);
+      residual.reinit(owned, comm);
+      full_residual.reinit(owned, comm);
+      const double L = std::cbrt(total_volume);
+      scale_u        = material.constants().stress_scale() * L * L;
+      scale_p        = L * L * L;
+      set_isometric(0.0);
+    }
+
+    void check_and_copy_mesh(const anatomy::MuscleMesh &mesh)
+    {
+      const std::string where = "muscle mesh '" + mesh.source + "'";
+      if (!mesh.triangulation || mesh.triangulation->n_levels() != 1 ||
+          mesh.triangulation->n_cells(0) != mesh.elements.size())
+        throw InputError(where + ": its triangulation must have one coarse cell per element (" +
+                         std::to_string(mesh.elements.size()) + " elements)");
+      for (unsigned int k = 0; k < 2; ++k)
+        if (mesh.attachments[k].empty())
+          throw InputError(where + ": has no " + (k == 0 ? "first" : "second") +
+                           " tendon attachment (list of element faces); SPEC.md sections 1 and 7");
+      tria.copy_triangulation(*mesh.triangulation);
+      tria.reset_all_manifolds();
+      tria.set_all_manifold_ids(numbers::flat_manifold_id);
+
+      // Match each cell's vertices to the element's corner nodes, so that a different vertex order
+      // in the triangulation cannot silently rotate the geometry.
+      corner_xi.resize(elements.size());
+      for (const auto &cell : tria.cell_iterators_on_level(0))
+        {
+          const auto &element = elements[cell->index()];
+          const double h      = element.nodes[0].distance(element.nodes[26]);
+          for (const unsigned int v : cell->vertex_indices())
+            {
+              double best = std::numeric_limits<double>::max();
+              for (unsigned int c = 0; c < 8; ++c)
+                {
+                  const unsigned int i = c & 1, j = (c >> 1) & 1, k = (c >> 2) & 1;
+                  const double d = cell->vertex(v).distance(element.nodes[2 * i + 6 * j + 18 * k]);
+                  if (d < best)
+                    {
+                      best                        = d;
+                      corner_xi[cell->index()][v] = Point<3>(i, j, k);
+                    }
+                }
+              if (best > 1e-8 * h)
+                throw InputError(
+                  where + ": element " + std::to_string(element.number) +
+                  ": a vertex of the triangulation is none of the element's corner nodes");
+            }
+        }
+      for (unsigned int k = 0; k < 2; ++k)
+        for (const auto &face : mesh.attachments[k])
+          {
+            const std::string name = "attachment " + std::to_string(k + 1) +
+                                     " face (element index " + std::to_string(face.element) +
+                                     ", face " + std::to_string(face.face) + ")";
+            if (face.element >= elements.size() || face.face >= 6)
+              throw InputError(where + ": " + name + " does not exist (" +
+                               std::to_string(elements.size()) + " elements, faces 0..5)");
+            const auto cell = tria.begin(0);
+            auto c          = cell;
+            std::advance(c, face.element);
+            const unsigned int axis = face.face / 2, side = face.face % 2;
+            int found = -1;
+            for (const unsigned int f : c->face_indices())
+              {
+                bool match = true;
+                for (unsigned int v = 0; v < 4; ++v)
+                  match =
+                    match &&
+                    corner_xi[face.element][GeometryInfo<3>::face_to_cell_vertices(f, v)][axis] ==
+                      side;
+                if (match)
+                  found = f;
+              }
+            if (found < 0 || !c->face(found)->at_boundary())
+              throw InputError(where + ": " + name + " is not on the boundary of the muscle");
+            c->face(found)->set_boundary_id(k == 0 ? first_attachment_id : second_attachment_id);
+          }
+    }
+
+    Point<3> element_xi(const SubBox &box, const Point<3> &unit) const
+    {
+      const auto &c = corner_xi[box.coarse];
+      Point<3> xi   = c[0];
+      for (unsigned int d = 0; d < 3; ++d)
+        xi += (box.origin[d] + box.size * unit[d]) * (c[1u << d] - c[0]);
+      return xi;
+    }
+
+    void init_mapping()
+    {
+      const std::vector<Point<3>> unit = FE_Q<3>(2).get_unit_support_points();
+      mapping.initialize(tria, [this, unit](const Triangulation<3>::cell_iterator &cell) {
+        const SubBox box = sub_box(cell);
+        std::vector<Point<3>> points(unit.size());
+        for (unsigned int i = 0; i < unit.size(); ++i)
+          points[i] = element_point(elements[box.coarse], element_xi(box, unit[i]));
+        return points;
+      });
+    }
+
+    void init_points()
+    {
+      FEValues<3> fe_values(mapping, fe, quadrature, update_quadrature_points | update_JxW_values);
+      total_volume = 0;
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        if (cell->is_locally_owned())
+          {
+            cells.push_back(cell);
+            fe_values.reinit(cell);
+            const SubBox box    = sub_box(cell);
+            const auto &element = elements[box.coarse];
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                GaussPoint g{box.coarse,
+                             element_xi(box, quadrature.point(q)),
+                             fe_values.quadrature_point(q),
+                             fe_values.JxW(q)};
+                points.push_back(g);
+                total_volume += g.JxW;
+                // Fibres along the element's xi axis, mapped by the geometry (SPEC.md section 1).
+                Tensor<1, 3> a;
+                if (element.fibre.is_muscle())
+                  {
+                    a = transpose(element_jacobian(element, g.xi))[element.fibre.axis];
+                    a /= a.norm();
+                    if (element.fibre.reversed)
+                      a = -a;
+                  }
+                a0.push_back(a);
+              }
+          }
+      total_volume = Utilities::MPI::sum(total_volume, comm);
+      active_target.assign(points.size(), ActiveState());
+      active_converged = active_now = active_target;
+    }
+
+    void init_attachments()
+    {
+      const types::boundary_id ids[2] = {first_attachment_id, second_attachment_id};
+      for (unsigned int k = 0; k < 2; ++k)
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            std::vector<bool> mask(4, false);
+            mask[c] = true;
+            attachment_dofs[k][c] =
+              DoFTools::extract_boundary_dofs(dof_handler, ComponentMask(mask), {ids[k]}) & owned;
+          }
+      QGauss<2> face_quadrature(3);
+      FEFaceValues<3> fv(mapping,
+                         fe,
+                         face_quadrature,
+                         update_quadrature_points | update_JxW_values);
+      std::array<Tensor<1, 3>, 2> moment;
+      for (const auto &cell : cells)
+        for (const unsigned int f : cell->face_indices())
+          if (cell->face(f)->at_boundary())
+            for (unsigned int k = 0; k < 2; ++k)
+              if (cell->face(f)->boundary_id() == ids[k])
+                {
+                  fv.reinit(cell, f);
+                  for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                    {
+                      area[k] += fv.JxW(q);
+                      moment[k] += fv.JxW(q) * fv.quadrature_point(q);
+                    }
+                }
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          area[k]     = Utilities::MPI::sum(area[k], comm);
+          moment[k]   = Utilities::MPI::sum(moment[k], comm);
+          centroid[k] = Point<3>(moment[k] / area[k]);
+        }
+    }
+
+    Tensor<1, 3> line() const
+    {
+      const Tensor<1, 3> d = centroid[1] - centroid[0];
+      return d / d.norm();
+    }
+
+    void set_isometric(const double displacement)
+    {
+      DirichletCondition first, second;
+      first.boundary_id  = first_attachment_id;
+      second.boundary_id = second_attachment_id;
+      if (displacement != 0.0)
+        {
+          const Tensor<1, 3> shift = displacement * line();
+          second.displacement      = [shift](const Point<3> &) { return shift; };
+        }
+      conditions = {first, second};
+      make_constraints();
+    }
+
+    /// The homogeneous constraints of Newton updates and the target values of the constrained DoFs.
+    void make_constraints()
+    {
+      dirichlet_targets.clear();
+      for (const auto &condition : conditions)
+        {
+          std::vector<bool> mask(4, false);
+          for (unsigned int c = 0; c < 3; ++c)
+            mask[c] = condition.components[c];
+          VectorTools::interpolate_boundary_values(mapping,
+                                                   dof_handler,
+                                                   condition.boundary_id,
+                                                   DisplacementFunction(condition.displacement),
+                                                   dirichlet_targets,
+                                                   ComponentMask(mask));
+        }
+      if (pin_pressure)
+        {
+          const types::global_dof_index first =
+            Utilities::MPI::min(owned_pressure.n_elements() > 0 ? *owned_pressure.begin()
+                                                                : numbers::invalid_dof_index,
+                                comm);
+          if (relevant.is_element(first))
+            dirichlet_targets[first] = pin_value;
+        }
+      constraints.clear();
+      constraints.reinit(relevant);
+      for (const auto &[dof, value] : dirichlet_targets)
+        constraints.add_line(dof);
+      constraints.close();
+
+      DynamicSparsityPattern dsp(relevant);
+      Table<2, DoFTools::Coupling> coupling(4, 4);
+      for (unsigned int i = 0; i < 4; ++i)
+        for (unsigned int j = 0; j < 4; ++j)
+          coupling[i][j] = (i == 3 && j == 3) ? DoFTools::none : DoFTools::always;
+      DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, constraints, false);
+      SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+      jacobian.reinit(owned, owned, dsp, comm);
+    }
+
+    /// Sets the constrained DoFs to start + s (target - start) and the activation likewise.
+    void apply_load(const double s)
+    {
+      PETScWrappers::MPI::Vector u(owned, comm);
+      u = converged;
+      for (const auto &[dof, target] : dirichlet_targets)
+        if (owned.is_element(dof))
+          u[dof] = converged[dof] + s * (target - converged[dof]);
+      u.compress(VectorOperation::insert);
+      solution = u;
+      for (std::size_t i = 0; i < active_now.size(); ++i)
+        {
+          const ActiveState &a = active_converged[i], &b = active_target[i];
+          active_now[i].alpha      = a.alpha + s * (b.alpha - a.alpha);
+          active_now[i].A_1        = a.A_1 + s * (b.A_1 - a.A_1);
+          active_now[i].A_2        = a.A_2 + s * (b.A_2 - a.A_2);
+          active_now[i].fibre_type = b.fibre_type;
+        }
+    }
+
+    /// Residual (and Jacobian) at the current solution; sets norm_u, norm_p.
+    void assemble(const bool with_matrix)
+    {
+      if (with_matrix)
+        jacobian = 0;
+      residual      = 0;
+      full_residual = 0;
+      FEValues<3> fv(mapping, fe, quadrature, update_values | update_gradients | update_JxW_values);
+      const FEValuesExtractors::Vector u_ex(0);
+      const FEValuesExtractors::Scalar p_ex(3);
+      const unsigned int n = fe.n_dofs_per_cell(), n_q = quadrature.size();
+      FullMatrix<double> cell_matrix(n, n);
+      Vector<double> cell_rhs(n);
+      std::vector<types::global_dof_index> dofs(n);
+      std::vector<Tensor<2, 3>> grad_u(n_q);
+      std::vector<double> p_values(n_q);
+      std::vector<SymmetricTensor<2, 3>> dE(n), T(n);
+      std::vector<unsigned int> component(n);
+      for (unsigned int i = 0; i < n; ++i)
+        component[i] = fe.system_to_component_index(i).first;
+
+      std::size_t point = 0;
+      bool inverted     = false;
+      for (const auto &cell : cells)
+        {
+          fv.reinit(cell);
+          cell->get_dof_indices(dofs);
+          fv[u_ex].get_function_gradients(solution, grad_u);
+          fv[p_ex].get_function_values(solution, p_values);
+          cell_matrix = 0;
+          cell_rhs    = 0;
+          for (unsigned int q = 0; q < n_q; ++q, ++point)
+            {
+              const Tensor<2, 3> F = unit_symmetric_tensor<3>() + grad_u[q];
+              // sqrt(det C) cannot see an inverted element: reject it here (the line search backs
+              // off).
+              inverted                            = inverted || !(determinant(F) > 0.0);
+              const auto st                       = material.evaluate(symmetrize(transpose(F) * F),
+                                                a0[point],
+                                                p_values[q],
+                                                active_now[point]);
+              const double w                      = fv.JxW(q);
+              const SymmetricTensor<4, 3> tangent = 2.0 * st.dS_dC;
+              for (unsigned int i = 0; i < n; ++i)
+                if (component[i] < 3)
+                  {
+                    // dE_i = sym(F^T grad N_i) with grad N_i = e_c (x) g: sym(F[c] (x) g).
+                    const Tensor<1, 3> g = fv.shape_grad(i, q);
+                    dE[i]                = symmetrize(outer_product(F[component[i]], g));
+                    T[i]                 = tangent * dE[i];
+                    cell_rhs(i) += (st.S * dE[i]) * w;
+                  }
+                else
+                  cell_rhs(i) -= fv.shape_value(i, q) * (st.J - 1.0) * w;
+              if (!with_matrix)
+                continue;
+              for (unsigned int i = 0; i < n; ++i)
+                {
+                  if (component[i] < 3)
+                    {
+                      const Tensor<1, 3> Sg_i = st.S * fv.shape_grad(i, q);
+                      const double dSdp_dE    = st.dS_dp * dE[i];
+                      for (unsigned int j = 0; j <= i; ++j)
+                        if (component[j] < 3)
+                          {
+                            double k = T[i] * dE[j];
+                            if (component[i] == component[j])
+                              k += Sg_i * fv.shape_grad(j, q);
+                            cell_matrix(i, j) += k * w;
+                          }
+                        else
+                          cell_matrix(i, j) += dSdp_dE * fv.shape_value(j, q) * w;
+                    }
+                  else
+                    for (unsigned int j = 0; j <= i; ++j)
+                      if (component[j] < 3)
+                        cell_matrix(i, j) += (st.dS_dp * dE[j]) * fv.shape_value(i, q) * w;
+                }
+            }
+          if (with_matrix)
+            for (unsigned int i = 0; i < n; ++i)
+              for (unsigned int j = i + 1; j < n; ++j)
+                cell_matrix(i, j) = cell_matrix(j, i);
+          full_residual.add(dofs, cell_rhs);
+          if (with_matrix)
+            constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, jacobian, residual);
+          else
+            constraints.distribute_local_to_global(cell_rhs, dofs, residual);
+        }
+      if (with_matrix)
+        jacobian.compress(VectorOperation::add);
+      residual.compress(VectorOperation::add);
+      full_residual.compress(VectorOperation::add);
+
+      double sum_u = 0, sum_p = 0;
+      for (const auto dof : owned)
+        {
+          const double r = residual[dof];
+          (owned_pressure.is_element(dof) ? sum_p : sum_u) += r * r;
+        }
+      norm_u = std::sqrt(Utilities::MPI::sum(sum_u, comm));
+      if (Utilities::MPI::logical_or(inverted, comm))
+        norm_u = std::numeric_limits<double>::infinity();
+      norm_p = std::sqrt(Utilities::MPI::sum(sum_p, comm));
+    }
+
+    double merit() const { return std::hypot(norm_u / scale_u, norm_p / scale_p); }
+    bool is_converged() const
+    {
+      return norm_u <= settings.newton_tolerance * scale_u &&
+             norm_p <= settings.newton_tolerance * scale_p;
+    }
+
+    /// Solves J du = -R; returns du (owned, constrained entries zero).
+    PETScWrappers::MPI::Vector solve_linear()
+    {
+      PETScWrappers::MPI::Vector du(owned, comm), rhs(owned, comm);
+      rhs = residual;
+      rhs *= -1.0;
+      SolverControl control(1, 0);
+      PETScWrappers::SparseDirectMUMPS direct(control, comm);
+      direct.solve(jacobian, du, rhs);
+      constraints.set_zero(du);
+      return du;
+    }
+
+    void log_line(const std::string &text) const
+    {
+      if (settings.log && Utilities::MPI::this_mpi_process(comm) == 0)
+        *settings.log << text << std::endl;
+    }
+
+    /// Newton with line search for the current load; true when converged.
+    bool newton()
+    {
+      assemble(true);
+      double m0 = merit();
+      for (unsigned int it = 0;; ++it)
+        {
+          history.push_back(m0);
+          if (is_converged())
+            return true;
+          if (it == settings.max_newton_iterations || !std::isfinite(m0))
+            return false;
+          ++iterations;
+          const PETScWrappers::MPI::Vector du = solve_linear();
+          PETScWrappers::MPI::Vector start(owned, comm), trial(owned, comm);
+          start        = solution;
+          double alpha = 1.0, m = 0.0;
+          const unsigned int max_backtracks = settings.line_search ? 10 : 0;
+          for (unsigned int ls = 0;; ++ls)
+            {
+              trial = start;
+              trial.add(alpha, du);
+              solution = trial;
+              assemble(ls == 0);
+              m = merit();
+              if (ls == max_backtracks || (std::isfinite(m) && m <= (1.0 - 1e-4 * alpha) * m0))
+                {
+                  if (ls > 0 && !is_converged())
+                    assemble(true);
+                  break;
+                }
+              alpha *= 0.5;
+            }
+          if (alpha < 1.0)
+            log_line("    line search: step " + std::to_string(alpha));
+          m0 = m;
+        }
+    }
+
+    void solve()
+    {
+      history.clear();
+      iterations = 0;
+      // Ramp from the last converged state to the target in steps, halving a failing step.
+      double done = 0.0, step = 1.0;
+      unsigned int halvings = 0;
+      while (done < 1.0)
+        {
+          const double s_end = std::min(1.0, done + step);
+          // The load fraction between converged (0) and target (1) measured from the current start:
+          // the converged state is updated after every accepted substep, so rescale.
+          const double s = (s_end - done) / (1.0 - done);
+          apply_load(s);
+          if (newton())
+            {
+              converged = solution;
+              for (std::size_t i = 0; i < active_now.size(); ++i)
+                active_converged[i] = active_now[i];
+              done = s_end;
+              log_line("  load " + std::to_string(done) + " converged, " +
+                       std::to_string(history.size()) + " residuals so far");
+            }
+          else
+            {
+              solution = converged;
+              if (++halvings > settings.max_step_halvings)
+                {
+                  assemble(false); // keep reactions and residuals consistent with the kept state
+                  std::ostringstream out;
+                  out.precision(3);
+                  out << "Newton's method did not converge (SPEC.md section 7): load step from "
+                         "fraction "
+                      << done << " to " << s_end << " failed after " << settings.max_step_halvings
+                      << " halvings; scaled residual history:";
+                  for (const double r : history)
+                    out << " " << std::scientific << r;
+                  out << " (tolerance " << settings.newton_tolerance
+                      << "). The last converged state is kept.";
+                  throw SolverError(out.str());
+                }
+              step *= 0.5;
+              log_line("  load step halved to " + std::to_string(step));
+            }
+        }
+    }
+  };
+
+  QuasiStaticSolver::QuasiStaticSolver(const anatomy::MuscleMesh &mesh,
+                                       const MaterialConstants &constants,
+                                       const SolverSettings &settings,
+                                       MPI_Comm communicator)
+      : impl(std::make_unique<Impl>(mesh, constants, settings, communicator))
+  {
+  }
+
+  QuasiStaticSolver::~QuasiStaticSolver() = default;
+
+  void
+  QuasiStaticSolver::set_dirichlet_conditions(const std::vector<DirichletCondition> &conditions)
+  {
+    impl->conditions = conditions;
+    impl->make_constraints();
+  }
+
+  void QuasiStaticSolver::set_attachment_displacement(const double displacement)
+  {
+    impl->set_isometric(displacement);
+  }
+
+  void QuasiStaticSolver::set_pressure_pin(const double value)
+  {
+    impl->pin_pressure = true;
+    impl->pin_value    = value;
+    impl->make_constraints();
+  }
+
+  const std::vector<GaussPoint> &QuasiStaticSolver::gauss_points() const
+  {
+    return impl->points;
+  }
+
+  void QuasiStaticSolver::set_activation(const std::vector<ActiveState> &states)
+  {
+    AssertThrow(states.size() == impl->points.size(),
+                ExcMessage("set_activation: one ActiveState per owned Gauss point expected"));
+    impl->active_target = states;
+  }
+
+  void QuasiStaticSolver::set_uniform_activation(const ActiveState &state)
+  {
+    impl->active_target.assign(impl->points.size(), state);
+  }
+
+  void QuasiStaticSolver::solve()
+  {
+    impl->solve();
+  }
+
+  const std::vector<double> &QuasiStaticSolver::residual_history() const
+  {
+    return impl->history;
+  }
+
+  unsigned int QuasiStaticSolver::n_newton_iterations() const
+  {
+    return impl->iterations;
+  }
+
+  std::array<AttachmentForce, 2> QuasiStaticSolver::attachment_forces() const
+  {
+    std::array<AttachmentForce, 2> forces;
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        Tensor<1, 3> f;
+        for (unsigned int c = 0; c < 3; ++c)
+          for (const auto dof : impl->attachment_dofs[k][c])
+            f[c] -= impl->full_residual[dof]; // the muscle pulls on its support with -R
+        forces[k].vector     = Utilities::MPI::sum(f, impl->comm);
+        forces[k].magnitude  = forces[k].vector.norm();
+        forces[k].along_line = forces[k].vector * impl->line() * (k == 0 ? 1.0 : -1.0);
+      }
+    return forces;
+  }
+
+  Tensor<1, 3> QuasiStaticSolver::line_of_action() const
+  {
+    return impl->line();
+  }
+
+  Point<3> QuasiStaticSolver::attachment_centroid(const unsigned int k) const
+  {
+    return impl->centroid.at(k);
+  }
+
+  double QuasiStaticSolver::attachment_area(const unsigned int k) const
+  {
+    return impl->area.at(k);
+  }
+
+  double QuasiStaticSolver::volume() const
+  {
+    return impl->total_volume;
+  }
+
+  std::vector<PointValues> QuasiStaticSolver::point_values() const
+  {
+    auto &m = *impl;
+    FEValues<3> fv(m.mapping, m.fe, m.quadrature, update_values | update_gradients);
+    const FEValuesExtractors::Vector u_ex(0);
+    const FEValuesExtractors::Scalar p_ex(3);
+    const unsigned int n_q = m.quadrature.size();
+    std::vector<Tensor<1, 3>> u(n_q);
+    std::vector<Tensor<2, 3>> grad_u(n_q);
+    std::vector<double> p(n_q);
+    std::vector<PointValues> values;
+    std::size_t point = 0;
+    for (const auto &cell : m.cells)
+      {
+        fv.reinit(cell);
+        fv[u_ex].get_function_values(m.solution, u);
+        fv[u_ex].get_function_gradients(m.solution, grad_u);
+        fv[p_ex].get_function_values(m.solution, p);
+        for (unsigned int q = 0; q < n_q; ++q, ++point)
+          {
+            const Tensor<2, 3> F = unit_symmetric_tensor<3>() + grad_u[q];
+            values.push_back(PointValues{u[q],
+                                         p[q],
+                                         m.material.evaluate(symmetrize(transpose(F) * F),
+                                                             m.a0[point],
+                                                             p[q],
+                                                             m.active_now[point])});
+          }
+      }
+    return values;
+  }
+
+  double QuasiStaticSolver::max_volume_change() const
+  {
+    double worst = 0;
+    for (const auto &v : point_values())
+      worst = std::max(worst, std::abs(v.stress.J - 1.0));
+    return Utilities::MPI::max(worst, impl->comm);
+  }
+
+  std::string QuasiStaticSolver::write_vtu(const std::string &directory,
+                                           const std::string &base,
+                                           const unsigned int step) const
+  {
+    auto &m                = *impl;
+    const auto values      = point_values();
+    const unsigned int n_q = m.quadrature.size();
+    std::array<Vector<float>, 4> cell_data;
+    for (auto &v : cell_data)
+      v.reinit(m.tria.n_active_cells());
+    for (std::size_t c = 0; c < m.cells.size(); ++c)
+      {
+        double sums[4] = {0, 0, 0, 0};
+        for (unsigned int q = 0; q < n_q; ++q)
+          {
+            const auto &s = values[c * n_q + q].stress;
+            sums[0] += s.lambda;
+            sums[1] += s.active_fibre_stress;
+            sums[2] += s.passive_fibre_stress;
+            sums[3] += s.J;
+          }
+        for (unsigned int k = 0; k < 4; ++k)
+          cell_data[k][m.cells[c]->active_cell_index()] = sums[k] / n_q;
+      }
+    DataOut<3> out;
+    out.attach_dof_handler(m.dof_handler);
+    std::vector<std::string> names{"displacement", "displacement", "displacement", "pressure"};
+    std::vector<DataComponentInterpretation::DataComponentInterpretation> kinds(
+      3, DataComponentInterpretation::component_is_part_of_vector);
+    kinds.push_back(DataComponentInterpretation::component_is_scalar);
+    out.add_data_vector(m.solution, names, DataOut<3>::type_dof_data, kinds);
+    out.add_data_vector(cell_data[0], "fibre_stretch");
+    out.add_data_vector(cell_data[1], "active_fibre_stress");
+    out.add_data_vector(cell_data[2], "passive_fibre_stress");
+    out.add_data_vector(cell_data[3], "J");
+    out.build_patches(m.mapping, 2, DataOut<3>::curved_inner_cells);
+    return out.write_vtu_with_pvtu_record(directory + "/", base, step, m.comm, 4, 0);
+  }
+
+  types::global_dof_index QuasiStaticSolver::n_dofs() const
+  {
+    return impl->dof_handler.n_dofs();
+  }
+
+  unsigned int QuasiStaticSolver::n_active_cells() const
+  {
+    return impl->tria.n_global_active_cells();
+  }
+
+  void QuasiStaticSolver::assemble_system()
+  {
+    impl->assemble(true);
+  }
+
+  void QuasiStaticSolver::newton_step()
+  {
+    impl->assemble(true);
+    const auto du = impl->solve_linear();
+    PETScWrappers::MPI::Vector u(impl->owned, impl->comm);
+    u = impl->solution;
+    u += du;
+    impl->solution = u;
+  }
+} // namespace musculus::mechanics

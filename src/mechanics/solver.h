@@ -1,0 +1,177 @@
+#pragma once
+
+#include "anatomy/muscle_mesh.h"
+#include "mechanics/material.h"
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace musculus::mechanics
+{
+  struct MechanicsParameters;
+
+  /// Boundary ids the solver gives the faces of MuscleMesh::attachments[0] and [1].
+  constexpr dealii::types::boundary_id first_attachment_id  = 100;
+  constexpr dealii::types::boundary_id second_attachment_id = 101;
+
+  /// Numerical settings of the quasi-static solver (subsection "Mechanics").
+  struct SolverSettings
+  {
+    unsigned int refinements           = 0;
+    double newton_tolerance            = 1e-10; ///< see QuasiStaticSolver::solve()
+    unsigned int max_newton_iterations = 25;
+    unsigned int max_step_halvings     = 6;
+    bool line_search                   = true;
+    std::ostream *log                  = nullptr; ///< Newton progress (rank 0), not owned
+
+    static SolverSettings from(const MechanicsParameters &parameters);
+  };
+
+  /**
+   * A displacement prescribed on the faces with one boundary id (the attachments have
+   * first_attachment_id and second_attachment_id; other ids are those of the mesh's triangulation).
+   */
+  struct DirichletCondition
+  {
+    dealii::types::boundary_id boundary_id = first_attachment_id;
+    std::array<bool, 3> components{{true, true, true}}; ///< which displacement components
+    /// Displacement (mm) as a function of the reference position; empty: zero.
+    std::function<dealii::Tensor<1, 3>(const dealii::Point<3> &)> displacement;
+  };
+
+  /// A quadrature point of a locally owned cell, in the order of QuasiStaticSolver::gauss_points().
+  struct GaussPoint
+  {
+    unsigned int element; ///< index into MuscleMesh::elements
+    dealii::Point<3> xi;  ///< local coordinates in that element, [0,1]^3
+    dealii::Point<3> X;   ///< reference position (mm)
+    double JxW;           ///< reference volume weight (mm^3)
+  };
+
+  /// The solution at one quadrature point (same order as gauss_points()).
+  struct PointValues
+  {
+    dealii::Tensor<1, 3> u; ///< displacement (mm)
+    double p;               ///< pressure (MPa)
+    StressState stress;
+  };
+
+  /// The force the muscle exerts on one attachment (N), SPEC.md section 7.
+  struct AttachmentForce
+  {
+    dealii::Tensor<1, 3> vector;
+    double magnitude = 0.0;
+    /// Component along the line of action pointing to the other attachment: positive when pulling.
+    double along_line = 0.0;
+  };
+
+  /**
+   * Quasi-static incompressible finite elasticity of the muscle (SPEC.md section 7): total
+   * Lagrangian, Taylor-Hood Q2-Q1 (displacement u, continuous pressure p) on the muscle mesh with
+   * its exact tri-quadratic geometry (a degree-2 MappingQCache evaluated from the elements' 27
+   * nodes, exact on refined meshes too), the MuscleMaterial law at every Gauss point, Newton's
+   * method with line search, load stepping (halving) and a sparse direct solve (MUMPS through
+   * PETSc), on a distributed mesh.
+   *
+   * Weak form: find (u, p) with, for all (v, q),
+   * \f[ \int_{\Omega_0} S : \mathrm{sym}(F^T \nabla_0 v)\,dV = 0,\qquad
+   *     -\int_{\Omega_0} q\,(J - 1)\,dV = 0 \f]
+   * whose Jacobian is symmetric (indefinite). Reactions on the attachments are the unconstrained
+   * residual summed over the attachment's displacement DoFs.
+   *
+   * Owns its mesh (a copy) and all data; the MuscleMesh given to the constructor may be destroyed.
+   */
+  class QuasiStaticSolver
+  {
+  public:
+    /**
+     * Sets up mesh, mapping, DoFs and Gauss-point data. Throws InputError if the mesh has no
+     * attachment, names a face that does not exist or is not on the boundary, or its triangulation
+     * does not match its elements. Default boundary conditions: isometric (both attachments fixed);
+     * activation zero.
+     */
+    QuasiStaticSolver(const anatomy::MuscleMesh &mesh,
+                      const MaterialConstants &constants,
+                      const SolverSettings &settings,
+                      MPI_Comm communicator = MPI_COMM_WORLD);
+    ~QuasiStaticSolver();
+
+    /// Replaces all displacement conditions (none at all: the caller must make the problem well
+    /// posed).
+    void set_dirichlet_conditions(const std::vector<DirichletCondition> &conditions);
+    /// Isometric ends, the second attachment displaced by @p displacement mm along the line of
+    /// action.
+    void set_attachment_displacement(double displacement);
+    /// Fixes the pressure at one node to @p value (for problems with displacements given
+    /// everywhere).
+    void set_pressure_pin(double value);
+
+    /**
+     * The locally owned Gauss points, cell by cell in the solver's order of locally owned cells and
+     * within a cell in the order of deal.II's QGauss<3>(3) (27 points): set_activation() takes one
+     * ActiveState per entry of this list, in this order (this is the interface the coupling fills).
+     */
+    const std::vector<GaussPoint> &gauss_points() const;
+    /// The activation of every owned Gauss point (ordering of gauss_points()); used by the next
+    /// solve().
+    void set_activation(const std::vector<ActiveState> &states);
+    void set_uniform_activation(const ActiveState &state);
+
+    /**
+     * Solves for the current boundary conditions and activation, starting from the last converged
+     * state (warm start) and ramping the change in load steps, halving a step whose Newton
+     * iteration does not converge. Converged when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3
+     * (L = V^{1/3}). Throws SolverError with the residual history when a step cannot be completed;
+     * the last converged state is then kept.
+     */
+    void solve();
+
+    /// Scaled residual norms of every Newton iteration of the last solve() (all its load steps).
+    const std::vector<double> &residual_history() const;
+    /// Newton iterations of the last solve().
+    unsigned int n_newton_iterations() const;
+
+    /// The force the muscle exerts on attachments 0 and 1 at the current state.
+    std::array<AttachmentForce, 2> attachment_forces() const;
+    /// Unit vector from the first attachment's centroid to the second's (reference configuration).
+    dealii::Tensor<1, 3> line_of_action() const;
+    dealii::Point<3> attachment_centroid(unsigned int attachment) const;
+    double attachment_area(unsigned int attachment) const; ///< mm^2
+    double volume() const;                                 ///< reference, mm^3
+
+    /// Solution and stress at the owned Gauss points (order of gauss_points()).
+    std::vector<PointValues> point_values() const;
+    /// max |J - 1| over all Gauss points of all processes.
+    double max_volume_change() const;
+
+    /**
+     * Writes displacement, pressure and cell averages of fibre stretch, active and passive fibre
+     * stress and J as `DIR/BASE_NNNN.pvtu` (+ .vtu), with the curved geometry; returns the .pvtu
+     * name (no dir).
+     */
+    std::string
+    write_vtu(const std::string &directory, const std::string &base, unsigned int step) const;
+
+    dealii::types::global_dof_index n_dofs() const;
+    unsigned int n_active_cells() const;
+
+    /// One assembly of the Jacobian and residual at the current state (for benchmarks).
+    void assemble_system();
+    /// One Newton step from the current state: assemble, factorize and solve, update (for
+    /// benchmarks).
+    void newton_step();
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl;
+  };
+} // namespace musculus::mechanics

@@ -1,0 +1,12 @@
+musculus_add_test(test_mechanics
+  SOURCES main.cc material_test.cc solver_test.cc
+  LIBS musculus::mechanics
+  LABELS verification quick)
+musculus_add_test(test_mechanics_command
+  SOURCES main.cc command_test.cc
+  LIBS musculus::mechanics
+  LABELS regression quick)
+musculus_add_test(test_mechanics_convergence
+  SOURCES main.cc convergence_test.cc
+  LIBS musculus::mechanics
+  LABELS verification long)

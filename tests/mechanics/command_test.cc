@@ -1,0 +1,111 @@
+// The `musculus mechanics` command: outputs, MPI (1 vs 2 processes), a failing run (SPEC.md section
+// 7).
+#include "approx.h"
+#include "io/csv.h"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+using musculus::testing::approx;
+using musculus::testing::program;
+using musculus::testing::run_command;
+
+namespace
+{
+  std::string output_dir(const std::string &name)
+  {
+    const auto dir = std::filesystem::temp_directory_path() / ("musculus_mechanics_" + name);
+    std::filesystem::remove_all(dir);
+    return dir.string();
+  }
+
+  const std::string block = " -p Mechanics/Mesh=block -p 'Mechanics/Block size=40,10,10'";
+} // namespace
+
+// If this fails, the command's outputs (force.csv columns, the ParaView series) or its force are
+// wrong: an isometric straight block at full activation pulls with sigma_ten f_active(1) area =
+// 0.03 * 100 N.
+TEST(MechanicsCommand, WritesForceAndParaViewSeries)
+{
+  const std::string dir = output_dir("block");
+  std::string out;
+  const int status =
+    run_command(program() + " mechanics" + block + " -p 'Mechanics/Block elements=2,1,1'" +
+                  " -p 'Mechanics/End time=2' --output-dir " + dir,
+                &out);
+  ASSERT_EQ(status, 0) << out;
+  const auto table = musculus::io::read_csv(dir + "/force.csv", {"t_ms", "force_N", "force_2_N"});
+  EXPECT_EQ(table.columns[0], "t_ms");
+  EXPECT_EQ(table.columns[1], "force_N");
+  ASSERT_EQ(table.rows.size(), 3u);
+  for (const auto &row : table.rows)
+    {
+      EXPECT_TRUE(approx(row[1], 3.0, 0, 1e-8));
+      EXPECT_TRUE(approx(row[2], 3.0, 0, 1e-8));
+    }
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics.pvd"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics_0002.pvtu"));
+}
+
+// If this fails, the distributed solve (mesh partition, ghost values, MUMPS, reaction sums over
+// processes) gives a different force on 2 processes than on 1.
+TEST(MechanicsCommand, TwoProcessesGiveTheSameForce)
+{
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string args =
+    " mechanics" + block + " -p 'Mechanics/Block elements=4,1,1'" +
+    " -p 'Mechanics/Block bulge=0.3' -p 'Mechanics/Global refinements=1'" +
+    " -p 'Mechanics/Prescribed displacement=2' -p Mechanics/Activation=0.3 --output-dir ";
+  const std::string dir1 = output_dir("np1"), dir2 = output_dir("np2");
+  std::string out;
+  ASSERT_EQ(run_command(program() + args + dir1, &out), 0) << out;
+  ASSERT_EQ(run_command("mpirun --oversubscribe -np 2 " + program() + args + dir2, &out), 0) << out;
+  const auto one = musculus::io::read_csv(dir1 + "/force.csv");
+  const auto two = musculus::io::read_csv(dir2 + "/force.csv");
+  ASSERT_EQ(one.rows.size(), two.rows.size());
+  for (std::size_t c = 1; c <= 10; ++c)
+    EXPECT_TRUE(approx(two.rows[0][c], one.rows[0][c], 1e-9 * std::abs(one.rows[0][1]), 1e-8))
+      << one.columns[c] << " differs: 1 process " << one.rows[0][c] << ", 2 processes "
+      << two.rows[0][c];
+  std::printf("force 1 process %.12g N, 2 processes %.12g N, difference %.3g N\n",
+              one.rows[0][1],
+              two.rows[0][1],
+              two.rows[0][1] - one.rows[0][1]);
+}
+
+// If this fails, a solve that does not converge either passes silently or loses the rows already
+// written.
+TEST(MechanicsCommand, FailingSolveStopsClearlyAndKeepsOutput)
+{
+  const std::string dir   = output_dir("fail");
+  const std::string table = dir + "_alpha.csv";
+  {
+    std::ofstream f(table);
+    f << "t_ms,alpha\n0,0\n1,1\n";
+  }
+  std::string out;
+  const int status =
+    run_command(program() + " mechanics" + block + " -p 'Mechanics/Block bulge=0.3'" +
+                  " -p 'Mechanics/Activation table=" + table + "' -p 'Mechanics/End time=1'" +
+                  " -p 'Mechanics/Max Newton iterations=1' -p 'Mechanics/Max step halvings=0'" +
+                  " --output-dir " + dir,
+                &out);
+  EXPECT_EQ(status, 1) << out;
+  EXPECT_NE(out.find("did not converge"), std::string::npos) << out;
+  EXPECT_NE(out.find("residual history"), std::string::npos) << out;
+  const auto rows = musculus::io::read_csv(dir + "/force.csv");
+  EXPECT_EQ(rows.rows.size(), 1u) << "the converged step t = 0 must be kept";
+}
+
+// If this fails, a wrong material constant in the parameter file is not reported clearly.
+TEST(MechanicsCommand, RejectsNonPositiveConstant)
+{
+  std::string out;
+  EXPECT_EQ(run_command(program() + " mechanics" + block + " -p Mechanics/c2=0 --output-dir " +
+                          output_dir("bad"),
+                        &out),
+            1);
+  EXPECT_NE(out.find("Mechanics/c2"), std::string::npos) << out;
+}
