@@ -43,15 +43,13 @@ namespace musculus::fiber
               }
           }
       }
-    // Nodes inside the stimulated region see the stimulus itself as an extra upstroke: skip them.
+    const unsigned int n_applied = fibre.n_applied_firings();
     for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
-      if (std::abs(fibre.position(i) - fibre.midpoint()) > stim.length / 2 + fibre.spacing() &&
-          fibre.upstrokes()[i].times().size() > firings.size())
+      if (fibre.n_action_potentials(i) > n_applied)
         {
           std::ostringstream w;
-          w << "node at x = " << fibre.position(i) << " mm had "
-            << fibre.upstrokes()[i].times().size() << " upstrokes for " << firings.size()
-            << " firings (spurious excitation)";
+          w << "node at x = " << fibre.position(i) << " mm had " << fibre.n_action_potentials(i)
+            << " action potentials for " << n_applied << " firings (spurious excitation)";
           warnings.push_back(w.str());
           break;
         }

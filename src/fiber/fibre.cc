@@ -94,6 +94,8 @@ namespace musculus::fiber
     cell_scheme = cell::fast_scheme_from_string(fibre_spec.numerics.cell_scheme);
     i_app.assign(n_padded, 0.0);
     detectors.resize(n);
+    ap_count.assign(n, 0);
+    ap_armed.assign(n, 1);
     v_old.resize(n_padded);
     work.resize(n_padded);
   }
@@ -229,6 +231,14 @@ namespace musculus::fiber
       advance_uniform(t_end);
     else
       advance_fast(t_end);
+    // A non-finite state anywhere (not only V) is a failure of the cell step: say which and where.
+    for (unsigned int s = 0; s < ns; ++s)
+      for (unsigned int i = 0; i < n; ++i)
+        if (!std::isfinite(state(s)[i]))
+          throw SolverError("state " + cell_model->state_info()[s].name +
+                            " is not finite at node " + std::to_string(i) +
+                            " (x = " + number(position(i)) + " mm) by t = " + number(t) +
+                            " ms; reduce Fibres/Cell time step");
   }
 
   void Fibre::advance_uniform(const double t_end)
@@ -293,11 +303,25 @@ namespace musculus::fiber
             detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
           }
         last_max_slope = max_slope;
+        count_action_potentials();
         t += h;
         ++stats.steps;
         if (quiescent)
           ++stats.rest_steps;
       }
+  }
+
+  void Fibre::count_action_potentials()
+  {
+    const double *V = state(v_index);
+    for (unsigned int i = 0; i < n; ++i)
+      if (ap_armed[i] && V[i] > -20.0)
+        {
+          ++ap_count[i];
+          ap_armed[i] = 0;
+        }
+      else if (!ap_armed[i] && V[i] < -60.0)
+        ap_armed[i] = 1;
   }
 
   void Fibre::cell_step(const double time, const double dt, const bool stimulus)
@@ -339,6 +363,8 @@ namespace musculus::fiber
     out.write(reinterpret_cast<const char *>(firings.data()), n_firings * sizeof(double));
     for (const auto &d : detectors)
       d.save(out);
+    out.write(reinterpret_cast<const char *>(ap_count.data()), n * sizeof(unsigned int));
+    out.write(reinterpret_cast<const char *>(ap_armed.data()), n);
   }
 
   void Fibre::load(std::istream &in)
@@ -361,6 +387,8 @@ namespace musculus::fiber
     in.read(reinterpret_cast<char *>(firings.data()), n_firings * sizeof(double));
     for (auto &d : detectors)
       d.load(in);
+    in.read(reinterpret_cast<char *>(ap_count.data()), n * sizeof(unsigned int));
+    in.read(reinterpret_cast<char *>(ap_armed.data()), n);
     if (!in)
       throw InputError("fibre checkpoint is truncated");
     reference.reset();

@@ -99,6 +99,11 @@ namespace musculus::fiber
     const std::vector<UpstrokeDetector> &upstrokes() const { return detectors; }
     /// Activation times of every node.
     std::vector<std::vector<double>> activation_times() const;
+    /**
+     * Action potentials counted at node i: upward crossings of V through -20 mV, re-armed once V
+     * falls below -60 mV (robust to the stimulus's own electrotonic bump, unlike dV/dt thresholds).
+     */
+    unsigned int n_action_potentials(const unsigned int i) const { return ap_count[i]; }
     /// Node positions.
     std::vector<double> positions() const;
     /// Conduction velocity of firing number @p event (see fiber::conduction_velocity).
@@ -117,6 +122,9 @@ namespace musculus::fiber
 
   private:
     friend class ReferenceIntegrator;
+
+    /// Updates the action-potential counters from the current V.
+    void count_action_potentials();
 
     /// Current stimulus amplitude factor at time @p t_mid (1 inside a pulse, else 0).
     bool stimulus_on(double t_mid) const;
@@ -145,6 +153,8 @@ namespace musculus::fiber
     std::vector<double> firings;
     std::vector<UpstrokeDetector> detectors;
     std::vector<double> v_old, work;
+    std::vector<unsigned int> ap_count;
+    std::vector<unsigned char> ap_armed;
     double t              = 0;
     double last_max_slope = 0;
     bool uniform          = true;

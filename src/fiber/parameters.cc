@@ -50,7 +50,7 @@ namespace musculus::fiber
                       "SPEC.md sections 2 and 5.");
     prm.declare_entry(
       "Stimulus current",
-      "400",
+      "50",
       Patterns::Double(0),
       "Stimulus current density per membrane area (uA/mm^2) at the innervation point "
       "while a firing is applied; the monodomain source is A_m times it. The default "
@@ -93,10 +93,11 @@ namespace musculus::fiber
                       "solution at this step for the upstroke detection. SPEC.md section 5.");
     prm.declare_entry(
       "Cell time step",
-      "0.001",
+      "0.00025",
       Patterns::Double(0),
       "Largest step of the cell model's fast scheme (ms); a splitting sub-step takes as "
-      "many equal cell steps as this requires. SPEC.md sections 4 and 5.");
+      "many equal cell steps as this requires (0.001 and 0.0005 ms let Ca_1 of Shorten "
+      "become NaN during an action potential in a fibre). SPEC.md sections 4 and 5.");
     prm.declare_entry("Cell scheme",
                       "rush-larsen-heun",
                       Patterns::Selection("rush-larsen-heun|rush-larsen-euler"),

@@ -61,7 +61,7 @@ namespace musculus::fiber
    */
   struct StimulusProtocol
   {
-    double current  = 400; ///< uA/mm^2 of membrane (40000 uA/cm^2 in cell units)
+    double current  = 50;  ///< uA/mm^2 of membrane (5000 uA/cm^2 in cell units)
     double duration = 0.1; ///< ms
     double length   = 0.5; ///< mm, centred on the midpoint
   };
@@ -76,7 +76,8 @@ namespace musculus::fiber
     double time_step = 0.005; ///< splitting step (ms); also the reference path's sampling step
     /// Largest step of the cell model's fast scheme (ms); each splitting sub-step takes as many as
     /// needed.
-    double cell_time_step = 0.001;
+    double cell_time_step =
+      0.00025; // 0.001 and 0.0005 let Ca_1 of Shorten become NaN during an AP in a fibre
     /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
     std::string cell_scheme = "rush-larsen-heun";
     /// Splitting step while the fibre is quiescent (ms); equal to time_step switches it off.

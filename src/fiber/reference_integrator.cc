@@ -270,6 +270,9 @@ namespace musculus::fiber
                     fibre.detectors[i].add_sample(t_reached, s, threshold);
                   }
                 t = t_reached;
+                for (unsigned int i = 0; i < n; ++i)
+                  fibre.y[std::size_t(iv) * fibre.n_padded + i] = data[std::size_t(i) * ns + iv];
+                fibre.count_action_potentials();
                 ++fibre.stats.steps;
               }
           }

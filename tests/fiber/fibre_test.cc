@@ -4,6 +4,7 @@
 #include "approx.h"
 #include "test_cells.h"
 
+#include <cmath>
 #include <sstream>
 
 using namespace musculus::fiber;
@@ -111,8 +112,10 @@ TEST(Fibre, UniformFibreAdvancesAsOneCell)
   fast.advance(5);
   reference.advance(5);
   EXPECT_GT(fast.statistics().uniform_steps, 0u);
-  // One cell per step (5 cell steps of 0.001 ms per 0.005 ms step), not one per node.
-  EXPECT_EQ(fast.statistics().cell_node_steps, 5 * fast.statistics().uniform_steps);
+  // One cell per step (time_step / cell_time_step cell steps each), not one per node.
+  const auto per_step = static_cast<unsigned long long>(
+    std::ceil(spec.numerics.rest_time_step / spec.numerics.cell_time_step - 1e-9));
+  EXPECT_EQ(fast.statistics().cell_node_steps, per_step * fast.statistics().uniform_steps);
   for (unsigned int i = 0; i < fast.n_nodes(); ++i)
     EXPECT_TRUE(approx(fast.membrane_potential(i), reference.membrane_potential(i), 1e-3));
 }

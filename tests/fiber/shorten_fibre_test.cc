@@ -1,0 +1,108 @@
+#include "fiber/analysis.h"
+#include "fiber/fibre_type.h"
+#include "io/input_error.h"
+
+#include "approx.h"
+#include "shorten_fibre_helpers.h"
+
+#include <cmath>
+#include <cstdlib>
+
+using namespace musculus::fiber;
+using musculus::testing::approx;
+
+
+// SPEC.md section 5: both fibre types propagate and slow-twitch fibres conduct more slowly. Wrong
+// if the slow parameters or the C_m conversion (0.0058 uF/mm^2 -> 0.58 uF/cm^2) were lost.
+TEST(ShortenFibre, FastAndSlowPropagateSlowIsSlower)
+{
+  double cv[2];
+  int k = 0;
+  for (const std::string type : {"fast", "slow"})
+    {
+      Fibre f = shorten_fibre(type, 16, 4);
+      f.set_firing_times({0.5});
+      f.advance(14);
+      EXPECT_TRUE(every_node_fired(f, 1)) << type;
+      const auto c = f.conduction_velocity();
+      EXPECT_TRUE(approx(c.left, c.right, 0, 1e-9)) << type << ": asymmetric propagation";
+      cv[k++] = c.mean();
+    }
+  EXPECT_GT(cv[0], 0.5);
+  EXPECT_GT(cv[1], 0.1);
+  EXPECT_LT(cv[1], cv[0]);
+}
+
+// The default stimulus elicits exactly one action potential per firing at every resolution (SPEC.md
+// section 5 Decision); quick part: 2..32 points per mm (64 and 128 in shorten_fibre_long_test.cc).
+TEST(ShortenFibre, OneActionPotentialPerFiringCoarse)
+{
+  one_action_potential_per_firing({2, 4, 8, 16, 32});
+}
+// SPEC.md section 5: CV converges with resolution; wrong if the discretization were inconsistent
+// (the differences would not shrink).
+TEST(ShortenFibre, ConductionVelocityConverges)
+{
+  std::vector<double> cv;
+  for (const double r : {8.0, 16.0, 32.0})
+    {
+      Fibre f = shorten_fibre("fast", 16, r);
+      f.set_firing_times({0.5});
+      f.advance(10);
+      cv.push_back(f.conduction_velocity().mean());
+    }
+  for (std::size_t k = 2; k < cv.size(); ++k)
+    {
+      EXPECT_LT(std::abs(cv[k] - cv[k - 1]), std::abs(cv[k - 1] - cv[k - 2]));
+      EXPECT_GT(observed_order(cv[k - 2], cv[k - 1], cv[k]), 0.8);
+    }
+}
+
+// 40 Hz for 500 ms: every firing propagates, the fibre returns to rest, no NaN anywhere, and A_2
+// sums above the single-twitch peak. Wrong if the fast path lost stability over long runs or the
+// crossbridge states were not integrated.
+TEST(ShortenFibre, FortyHertzFiresEveryTimeAndSums)
+{
+  FibreParameters prm;
+  Fibre twitch = shorten_fibre("fast", 8, 2, prm), tetanus = shorten_fibre("fast", 8, 2, prm);
+  twitch.set_firing_times({0.0});
+  std::vector<double> firings;
+  for (double t = 0; t < 500; t += 25)
+    firings.push_back(t);
+  tetanus.set_firing_times(firings);
+  const unsigned int mid = twitch.n_nodes() / 2, probe = twitch.n_nodes() / 4;
+  double twitch_peak = 0, tetanus_peak = 0;
+  for (double t = 1; t <= 600; t += 1)
+    {
+      twitch.advance(std::min(t, 100.0));
+      tetanus.advance(t);
+      twitch_peak  = std::max(twitch_peak, twitch.A_2(mid));
+      tetanus_peak = std::max(tetanus_peak, tetanus.A_2(mid));
+      for (unsigned int s = 0; s < tetanus.n_states(); ++s)
+        for (unsigned int i = 0; i < tetanus.n_nodes(); ++i)
+          ASSERT_TRUE(std::isfinite(tetanus.state(s)[i]))
+            << "state " << s << " node " << i << " t " << t;
+    }
+  for (unsigned int i = 0; i < tetanus.n_nodes(); ++i)
+    EXPECT_EQ(tetanus.n_action_potentials(i), firings.size()) << "node " << i;
+  EXPECT_GT(tetanus_peak, 1.2 * twitch_peak);
+  // Back to rest 100 ms after the last firing: V within 2 mV of the rest potential.
+  EXPECT_TRUE(approx(tetanus.membrane_potential(probe), twitch.membrane_potential(probe), 2.0));
+}
+
+// Bad inputs give clear messages: a stimulus too weak to fire is reported naming the parameter, and
+// firing times outside the run are refused.
+TEST(ShortenFibre, WeakStimulusWarnsAndBadFiringTimesAreRefused)
+{
+  FibreParameters prm;
+  prm.stimulus.current = 0.05;
+  Fibre f              = shorten_fibre("fast", 8, 4, prm);
+  f.set_firing_times({0.5});
+  f.advance(20);
+  const auto warnings = check_firings(f);
+  ASSERT_FALSE(warnings.empty());
+  EXPECT_NE(warnings.front().find("Stimulus current"), std::string::npos) << warnings.front();
+  EXPECT_THROW(check_firing_times({5.0, 25.0}, 20.0), musculus::InputError);
+  EXPECT_THROW(check_firing_times({-1.0}, 20.0), musculus::InputError);
+  EXPECT_NO_THROW(check_firing_times({0.0, 19.0}, 20.0));
+}
