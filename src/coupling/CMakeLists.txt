@@ -2,7 +2,11 @@ add_library(musculus_coupling STATIC
   homogenization.cc
   representative_fibres.cc
   smoothness.cc
+  parameters.cc
+  a2_max.cc
+  coupled_simulation.cc
 )
 add_library(musculus::coupling ALIAS musculus_coupling)
-musculus_setup_target(musculus_coupling)
+musculus_setup_target(musculus_coupling SIMD)
 target_link_libraries(musculus_coupling musculus::io Eigen3::Eigen)
+target_link_libraries(musculus_coupling musculus::anatomy musculus::fiber musculus::recruitment musculus::mechanics nlohmann_json::nlohmann_json)

@@ -2,3 +2,11 @@ musculus_add_test(test_coupling
   SOURCES homogenization_test.cc representative_fibres_test.cc smoothness_test.cc
   LIBS musculus::coupling
   LABELS unit quick)
+musculus_add_test(test_coupled_run
+  SOURCES coupled_run_test.cc
+  LIBS musculus::coupling nlohmann_json::nlohmann_json
+  LABELS verification quick)
+musculus_add_test(test_representative_vs_every_fibre
+  SOURCES representative_vs_every_fibre_test.cc
+  LIBS musculus::coupling
+  LABELS verification quick SIMD)

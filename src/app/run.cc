@@ -1,0 +1,177 @@
+/**
+ * `musculus run`: the coupled multi-scale simulation of SPEC.md section 10 (the program's main
+ * job), with the outputs of section 11. With no parameter file it runs the published baseline: the
+ * built-in TA template, 30 MUs, d = 2 mm, the step drive, 500 ms.
+ */
+#include "app/commands.h"
+#include "coupling/coupled_simulation.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/parameter_file.h"
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#ifndef MUSCULUS_TOOLS_DIR
+#  define MUSCULUS_TOOLS_DIR "tools"
+#endif
+
+namespace musculus::app
+{
+  namespace
+  {
+    struct RunCommandOptions
+    {
+      ParameterFileOptions parameters;
+      std::string mesh_file;
+      std::string output_dir;
+      std::string resume_dir;
+      double stop_at = -1;
+      bool no_plot   = false;
+      bool quiet     = false;
+    };
+
+    /// Set by SIGINT: the run stops after the current step with complete outputs and a checkpoint.
+    std::atomic<bool> stop_requested{false};
+
+    extern "C" void on_interrupt(int)
+    {
+      stop_requested = true;
+    }
+
+    std::string shell_quote(const std::string &text)
+    {
+      std::string quoted = "'";
+      for (const char c : text)
+        quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
+      return quoted + "'";
+    }
+
+    std::string python()
+    {
+      if (const char *p = std::getenv("MUSCULUS_PYTHON"))
+        return p;
+      return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    }
+
+    coupling::SimulationParameters simulation_parameters(const AllParameters &all)
+    {
+      coupling::SimulationParameters p;
+      p.random_seed = all.general.random_seed;
+      p.n_threads   = all.general.n_threads;
+      p.anatomy     = all.anatomy;
+      p.motor_units = all.motor_units;
+      p.recruitment = all.recruitment;
+      p.mechanics   = all.mechanics;
+      p.fibres      = all.fibres;
+      p.coupling    = all.coupling;
+      p.output      = all.output;
+      return p;
+    }
+
+    void run_coupled(RunCommandOptions options)
+    {
+      const bool resume = !options.resume_dir.empty();
+      if (resume)
+        {
+          if (!options.output_dir.empty() && options.output_dir != options.resume_dir)
+            throw InputError("--resume DIR continues the run in DIR; give no other --output-dir");
+          options.output_dir = options.resume_dir;
+          // The stopped run's own parameters, unless a file is given.
+          if (options.parameters.filename.empty())
+            options.parameters.filename = options.resume_dir + "/parameters.prm";
+        }
+      if (options.output_dir.empty())
+        throw InputError("give --output-dir DIR (or --resume DIR)");
+      const AllParameters all = options.parameters.read();
+
+      coupling::RunOptions run;
+      run.output_dir     = options.output_dir;
+      run.mesh_file      = options.mesh_file;
+      run.parameter_file = options.parameters.filename;
+      run.resume         = resume;
+      run.log            = options.quiet ? nullptr : &std::cout;
+      run.progress       = !options.quiet;
+      run.stop           = &stop_requested;
+      run.stop_at        = options.stop_at;
+      if (!options.no_plot)
+        run.plot_command = python() + " " +
+                           shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_run.py") + " " +
+                           shell_quote(options.output_dir) + " > /dev/null";
+
+      coupling::CoupledSimulation simulation(simulation_parameters(all), run);
+
+      // The complete parameter set of this run, for the record and for --resume.
+      if (!resume)
+        {
+          dealii::ParameterHandler prm;
+          AllParameters::declare_parameters(prm);
+          io::read_parameters(prm, options.parameters.filename, options.parameters.overrides);
+          if (!options.mesh_file.empty())
+            {
+              prm.enter_subsection("Anatomy");
+              prm.set("Mesh file", options.mesh_file);
+              prm.leave_subsection();
+            }
+          io::AtomicFile file(options.output_dir + "/parameters.prm");
+          prm.print_parameters(file.stream(), dealii::ParameterHandler::PRM);
+          file.commit();
+        }
+
+      stop_requested = false;
+      auto *previous = std::signal(SIGINT, on_interrupt);
+      nlohmann::json summary;
+      try
+        {
+          summary = simulation.run();
+        }
+      catch (...)
+        {
+          std::signal(SIGINT, previous);
+          throw;
+        }
+      std::signal(SIGINT, previous);
+      if (!options.quiet)
+        {
+          std::cout << "  peak force " << summary["peak_force_N"] << " N (above rest "
+                    << summary["peak_force_above_rest_N"] << " N), R^2 (Eq. 20) "
+                    << summary["r2_published"] << ", wall time " << summary["wall_time_s"]
+                    << " s, peak memory " << summary["peak_memory_mb"] << " MB" << std::endl;
+          if (!summary["completed"].get<bool>())
+            std::cout << "  stopped at t = " << summary["stopped_at_ms"]
+                      << " ms; continue with: musculus run --resume " << options.output_dir
+                      << std::endl;
+          std::cout << "  outputs in " << options.output_dir << "/" << std::endl;
+        }
+    }
+  } // namespace
+
+  void add_run_command(CLI::App &program)
+  {
+    auto *command = program.add_subcommand(
+      "run",
+      "The coupled multi-scale simulation (SPEC.md section 10): recruitment, fibres, "
+      "homogenization, "
+      "mechanics; force.csv, firings.csv, ParaView series, summary.json, run.png. Without a "
+      "parameter file: "
+      "the published baseline (TA template, 30 MUs, d = 2 mm, step drive, 500 ms).");
+    auto options = std::make_shared<RunCommandOptions>();
+    options->parameters.add_to(*command);
+    command->add_option("--mesh",
+                        options->mesh_file,
+                        "Mesh file (.ipnode/.ipelem or .msh) instead of Anatomy/Mesh file");
+    command->add_option("--output-dir,-o", options->output_dir, "Output directory");
+    command->add_option("--resume",
+                        options->resume_dir,
+                        "Continue the stopped run in this directory from its checkpoint");
+    command->add_option("--stop-at",
+                        options->stop_at,
+                        "Stop (with a checkpoint) at this simulated time (ms)");
+    command->add_flag("--no-plot", options->no_plot, "Do not draw run.png");
+    command->add_flag("--quiet,-q", options->quiet, "No progress or set-up messages");
+    command->callback([options]() { run_coupled(*options); });
+  }
+} // namespace musculus::app

@@ -1,0 +1,107 @@
+#include "coupling/a2_max.h"
+
+#include "cell/integrators.h"
+#include "io/atomic_file.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace musculus::coupling
+{
+  A2Range tetanus_A2_range(const fiber::FibreCellModel &cell,
+                           const double rate_hz,
+                           const double duration_ms)
+  {
+    const cell::CellModel &model = *cell.model;
+    const unsigned int a2        = model.state_index("A_2");
+    std::vector<double> y        = cell.rest_state;
+    A2Range range;
+    range.A2_rest = y[a2];
+    range.A2_max  = y[a2];
+
+    cell::CvodeOptions options;
+    options.relative_tolerance = 1e-8;
+    options.absolute_tolerance = 1e-10;
+    options.max_step           = 0.05;
+    cell::CvodeIntegrator cvode(options);
+
+    constexpr double pulse_current  = 150.0; // uA/cm^2, the CellML files' own stimulus
+    constexpr double pulse_duration = 0.5;   // ms
+    constexpr double sample         = 0.05;  // ms
+    const double period             = 1000.0 / rate_hz;
+    double t                        = 0;
+    for (unsigned int k = 0; t < duration_ms - 1e-12; ++k)
+      {
+        const double t_pulse = k * period;
+        const double t_next  = std::min(duration_ms, (k + 1) * period);
+        // Pulse, then the quiet rest of the period, sampled to catch the maximum.
+        for (const auto &[t_stop, i_app] :
+             {std::pair<double, double>{std::min(t_pulse + pulse_duration, t_next), pulse_current},
+              std::pair<double, double>{t_next, 0.0}})
+          while (t < t_stop - 1e-12)
+            {
+              const double t_end = std::min(t_stop, t + sample);
+              cvode.advance(model, t, t_end, i_app, y);
+              t            = t_end;
+              range.A2_max = std::max(range.A2_max, y[a2]);
+            }
+      }
+    return range;
+  }
+
+  A2Range cached_A2_range(const fiber::FibreCellModel &cell,
+                          const double relaxation_time,
+                          const double rate_hz,
+                          const double duration_ms,
+                          const std::string &cache_file,
+                          bool *computed)
+  {
+    std::ostringstream key;
+    key.precision(12);
+    key << cell.type << " C_m=" << cell.cable.C_m << " relaxation=" << relaxation_time
+        << " rate=" << rate_hz << " duration=" << duration_ms;
+
+    nlohmann::json cache = nlohmann::json::object();
+    if (!cache_file.empty() && std::filesystem::exists(cache_file))
+      {
+        try
+          {
+            std::ifstream in(cache_file);
+            cache = nlohmann::json::parse(in);
+          }
+        catch (const std::exception &)
+          {
+            cache = nlohmann::json::object(); // a damaged cache is recomputed, not an error
+          }
+        if (cache.contains(key.str()))
+          {
+            if (computed)
+              *computed = false;
+            return {cache[key.str()]["A2_max_uM"].get<double>(),
+                    cache[key.str()]["A2_rest_uM"].get<double>()};
+          }
+      }
+    const A2Range range = tetanus_A2_range(cell, rate_hz, duration_ms);
+    if (computed)
+      *computed = true;
+    if (!cache_file.empty())
+      {
+        cache[key.str()] = {{"type", cell.type},
+                            {"C_m_uF_per_mm2", cell.cable.C_m},
+                            {"relaxation_time_ms", relaxation_time},
+                            {"rate_hz", rate_hz},
+                            {"duration_ms", duration_ms},
+                            {"A2_max_uM", range.A2_max},
+                            {"A2_rest_uM", range.A2_rest}};
+        io::AtomicFile file(cache_file);
+        file.stream() << cache.dump(2) << '\n';
+        file.commit();
+      }
+    return range;
+  }
+} // namespace musculus::coupling

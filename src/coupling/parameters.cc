@@ -1,0 +1,128 @@
+#include "coupling/parameters.h"
+
+namespace musculus::coupling
+{
+  void CouplingParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    prm.enter_subsection("Coupling");
+    prm.declare_entry("Time step",
+                      "1",
+                      Double(1e-6),
+                      "Mechanics increment (ms): recruitment and fibres advance by this much, then "
+                      "A_1, A_2 are homogenized and the mechanics is solved. SPEC.md section 10.");
+    prm.declare_entry("End time",
+                      "0",
+                      Double(0),
+                      "Simulated time (ms); 0 takes the drive's end time (Recruitment/End time). "
+                      "SPEC.md section 10.");
+    prm.declare_entry(
+      "Every fibre",
+      "false",
+      Bool(),
+      "Simulate every fibre as its own cable instead of one representative fibre per "
+      "MU (the original's reduction). SPEC.md section 5.");
+    prm.declare_entry(
+      "Relaxation time",
+      "100",
+      Double(0),
+      "The fibres start from the cell model's published initial values integrated "
+      "without stimulus for this long (ms); 0 uses them as they are. SPEC.md section 4.");
+    prm.declare_entry("A2 max slow",
+                      "0",
+                      Double(0),
+                      "A_2^max of slow-twitch fibres (uM); 0 computes it by a single-cell tetanus "
+                      "(cached in the output directory as a2_max.json). SPEC.md section 8.");
+    prm.declare_entry(
+      "A2 max fast",
+      "0",
+      Double(0),
+      "A_2^max of fast-twitch fibres (uM); 0 computes it (see A2 max slow). SPEC.md "
+      "section 8.");
+    prm.declare_entry(
+      "Tetanus rate",
+      "100",
+      Double(1, 1000),
+      "Stimulation rate (Hz) of the tetanus that gives A_2^max. SPEC.md section 8.");
+    prm.declare_entry("Tetanus duration",
+                      "500",
+                      Double(1),
+                      "Duration (ms) of the tetanus that gives A_2^max. SPEC.md section 8.");
+    prm.declare_entry(
+      "Subtract resting A2",
+      "false",
+      Bool(),
+      "Use (A_2 - A_2^rest)/(A_2^max - A_2^rest) in the active law instead of "
+      "A_2/A_2^max (the resting state then gives no tension term). SPEC.md section 8.");
+    prm.leave_subsection();
+  }
+
+  void CouplingParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Coupling");
+    time_step        = prm.get_double("Time step");
+    end_time         = prm.get_double("End time");
+    every_fibre      = prm.get_bool("Every fibre");
+    relaxation_time  = prm.get_double("Relaxation time");
+    A2_max_slow      = prm.get_double("A2 max slow");
+    A2_max_fast      = prm.get_double("A2 max fast");
+    tetanus_rate     = prm.get_double("Tetanus rate");
+    tetanus_duration = prm.get_double("Tetanus duration");
+    subtract_rest    = prm.get_bool("Subtract resting A2");
+    prm.leave_subsection();
+  }
+
+  void OutputParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    using dealii::Patterns::Bool;
+    using dealii::Patterns::Double;
+    using dealii::Patterns::Integer;
+    prm.enter_subsection("Output");
+    prm.declare_entry(
+      "ParaView interval",
+      "10",
+      Double(0),
+      "Interval (ms) of the ParaView series (mesh .vtu, fibres .vtp, .pvd); a multiple "
+      "of Coupling/Time step; 0 writes none. SPEC.md section 11.");
+    prm.declare_entry("Force interval",
+                      "1",
+                      Double(1e-6),
+                      "Interval (ms) of the rows of force.csv; a multiple of Coupling/Time step. "
+                      "SPEC.md section 11.");
+    prm.declare_entry(
+      "Fibre stride",
+      "16",
+      Integer(1),
+      "Every this many grid points of a fibre are written to the .vtp files (the last "
+      "one always). SPEC.md section 11.");
+    prm.declare_entry(
+      "Write fibres",
+      "true",
+      Bool(),
+      "Write the fibres (.vtp, MU id, type, membrane potential) with the ParaView series.");
+    prm.declare_entry("Checkpoint interval",
+                      "100",
+                      Double(0),
+                      "Interval (ms) of checkpoints (the full state, for --resume); a multiple of "
+                      "Coupling/Time step; 0: only at the end and on Ctrl-C.");
+    prm.declare_entry(
+      "Plot",
+      "true",
+      Bool(),
+      "Draw the raster + force figure (run.png) with tools/plot_run.py at the end.");
+    prm.leave_subsection();
+  }
+
+  void OutputParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.enter_subsection("Output");
+    paraview_interval   = prm.get_double("ParaView interval");
+    force_interval      = prm.get_double("Force interval");
+    fibre_stride        = prm.get_integer("Fibre stride");
+    write_fibres        = prm.get_bool("Write fibres");
+    checkpoint_interval = prm.get_double("Checkpoint interval");
+    plot                = prm.get_bool("Plot");
+    prm.leave_subsection();
+  }
+} // namespace musculus::coupling

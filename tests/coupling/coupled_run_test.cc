@@ -1,0 +1,125 @@
+/**
+ * Command-line tests of `musculus run` on scenarios/quick.prm (SPEC.md sections 10, 11): the short
+ * coupled run, resume, and parameter files that contradict themselves.
+ */
+#include "approx.h"
+#include "coupling/coupled_run_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace
+{
+  using namespace musculus::testing;
+  using namespace musculus::coupling_test;
+
+  // A short coupled run on the coarse template: if a property fails, the driver is wrong in the
+  // stage the assertion names.
+  TEST(CoupledRun, QuickScenarioIsPhysicalAndComplete)
+  {
+    const std::string dir = quick_run();
+    const ForceTable f    = read_force(dir + "/force.csv");
+    ASSERT_EQ(f.t.size(), 51u) << "one force row per 1 ms step plus t = 0";
+    const double first = first_firing(dir + "/firings.csv");
+    ASSERT_GT(first, 0.0) << "the quick drive recruits at 5 ms";
+    double peak = 0;
+    for (std::size_t k = 0; k < f.t.size(); ++k)
+      {
+        for (const double x : f.columns[k])
+          ASSERT_TRUE(std::isfinite(x)) << "NaN/inf in force.csv row " << k;
+        peak = std::max(peak, f.above_rest[k]);
+      }
+    ASSERT_GT(peak, 0.0) << "the force must rise after recruitment";
+    for (std::size_t k = 0; k < f.t.size(); ++k)
+      {
+        // Before the first firing the state is the resting one: the force equals the resting force.
+        if (f.t[k] <= first)
+          EXPECT_LT(std::abs(f.above_rest[k]), 1e-6 * peak + 1e-12)
+            << "force changed before any firing, t = " << f.t[k];
+        // The two attachments balance (no body force): sum of the reaction vectors ~ 0.
+        const auto &r          = f.columns[k];
+        const double imbalance = std::sqrt(std::pow(r[6] + r[9], 2) + std::pow(r[7] + r[10], 2) +
+                                           std::pow(r[8] + r[11], 2));
+        EXPECT_LT(imbalance, 1e-6 * std::max(1.0, r[4]))
+          << "attachments do not balance at t = " << f.t[k];
+      }
+    EXPECT_GT(f.above_rest.back(), 0.5 * peak)
+      << "force collapsed while the drive is at its maximum";
+    for (const char *file : {"firings.csv",
+                             "mechanics.pvd",
+                             "fibres.pvd",
+                             "summary.json",
+                             "checkpoint.bin",
+                             "a2_max.json",
+                             "parameters.prm"})
+      EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file << " missing";
+    std::ifstream in(dir + "/summary.json");
+    const nlohmann::json s = nlohmann::json::parse(in);
+    for (const char *key :
+         {"peak_force_N", "r2_published", "r2", "wall_time_s", "peak_memory_mb", "wall_time"})
+      EXPECT_TRUE(s.contains(key)) << "summary.json lacks " << key;
+    EXPECT_TRUE(s["completed"].get<bool>());
+    EXPECT_GT(s["parameters"]["A2_max_uM"]["fast"].get<double>(),
+              s["parameters"]["A2_rest_uM"]["fast"].get<double>())
+      << "the tetanus must reach more A_2 than rest";
+  }
+
+  // Stopping at a checkpoint and resuming gives the uninterrupted force curve: if not, some state
+  // (fibres, recruitment streams, output bookkeeping) is not in the checkpoint.
+  TEST(CoupledRun, ResumeEqualsUninterrupted)
+  {
+    const std::string full = quick_run();
+    const std::string dir  = scratch_dir("resume");
+    std::string out;
+    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                            " -q --no-plot --stop-at 23 -o " + dir,
+                          &out),
+              0)
+      << out;
+    const nlohmann::json stopped = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+    ASSERT_FALSE(stopped["completed"].get<bool>());
+    ASSERT_EQ(run_command(program() + " run -q --no-plot --resume " + dir, &out), 0) << out;
+    const ForceTable a = read_force(full + "/force.csv"), b = read_force(dir + "/force.csv");
+    ASSERT_EQ(a.t.size(), b.t.size());
+    double peak = 0;
+    for (const double x : a.force)
+      peak = std::max(peak, std::abs(x));
+    for (std::size_t k = 0; k < a.t.size(); ++k)
+      {
+        EXPECT_DOUBLE_EQ(a.t[k], b.t[k]);
+        // Tolerance: the mechanics is re-solved at the resume point (Newton tolerance 1e-10).
+        EXPECT_TRUE(approx(b.force[k], a.force[k], 1e-7 * peak, 1e-7)) << "t = " << a.t[k];
+      }
+    EXPECT_EQ(count_lines(full + "/firings.csv"), count_lines(dir + "/firings.csv"));
+  }
+
+  // A self-contradicting parameter file fails at once with a message naming the entries, and
+  // before any output is written.
+  TEST(CoupledRun, BadInputsFailBeforeWork)
+  {
+    const struct
+    {
+      const char *override_, *message;
+    } cases[] = {{"Anatomy/Fibre diameter=500", "larger than the muscle"},
+                 {"Motor units/Number of motor units=100000", "more than the"},
+                 {"Output/Force interval=0.5", "smaller than Coupling/Time step"},
+                 {"Output/ParaView interval=0.25", "smaller than Coupling/Time step"},
+                 {"Output/Checkpoint interval=2.5", "not a multiple"}};
+    for (const auto &c : cases)
+      {
+        const std::string dir = scratch_dir("bad");
+        std::string out;
+        const int rc = run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                                     " -q --no-plot -o " + dir + " -p '" + c.override_ + "'",
+                                   &out);
+        EXPECT_EQ(rc, 1) << c.override_ << ": " << out;
+        EXPECT_NE(out.find(c.message), std::string::npos) << c.override_ << ": " << out;
+        EXPECT_FALSE(std::filesystem::exists(dir + "/force.csv"))
+          << c.override_ << ": work started";
+      }
+  }
+} // namespace
