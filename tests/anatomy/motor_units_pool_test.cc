@@ -364,3 +364,38 @@ TEST(MotorUnitPool, BadInputsNameTheEntry)
   p.fibre_ratio = 0.5;
   EXPECT_NE(message(p).find("Fibre ratio"), std::string::npos);
 }
+
+// If this fails, the "Motor units" subsection does not reach MotorUnitParameters as documented
+// (exponent form, weighting points), or a malformed point is accepted.
+TEST(MotorUnitParameters, ParseEntries)
+{
+  dealii::ParameterHandler prm;
+  MotorUnitParameters::declare_parameters(prm);
+  prm.enter_subsection("Motor units");
+  prm.set("Number of motor units", "12");
+  prm.set("Size exponent", "(i-1)/m");
+  prm.set("Slow weighting centre", "1.5, -2, 300");
+  prm.leave_subsection();
+  MotorUnitParameters p;
+  p.parse_parameters(prm);
+  EXPECT_EQ(p.n_motor_units, 12u);
+  EXPECT_EQ(p.size_exponent, SizeExponent::literal);
+  ASSERT_TRUE(p.slow_weighting_centre);
+  EXPECT_EQ(*p.slow_weighting_centre, dealii::Point<3>(1.5, -2, 300));
+  EXPECT_FALSE(p.fast_weighting_centre);
+  EXPECT_EQ(p.fibre_ratio, 10.0);
+  EXPECT_EQ(p.slow_fraction, 0.7);
+
+  prm.enter_subsection("Motor units");
+  prm.set("Fast weighting centre", "1, 2");
+  prm.leave_subsection();
+  try
+    {
+      p.parse_parameters(prm);
+      FAIL() << "a point of two coordinates was accepted";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("Fast weighting centre"), std::string::npos) << e.what();
+    }
+}
