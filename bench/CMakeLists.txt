@@ -13,6 +13,6 @@ function(musculus_add_benchmark name)
   target_link_libraries(${name} ${ARG_LIBS} benchmark::benchmark)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 endfunction()
-musculus_add_benchmark(bench_cell SOURCES bench_cell.cc LIBS musculus::cell SIMD)
 
 musculus_add_benchmark(bench_mechanics SOURCES bench_mechanics.cc LIBS musculus::mechanics musculus::anatomy)
+musculus_add_benchmark(bench_cell SOURCES bench_cell.cc LIBS musculus::cell SIMD)

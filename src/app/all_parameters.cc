@@ -33,17 +33,25 @@ namespace musculus
   void AllParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     GeneralParameters::declare_parameters(prm);
+    fiber::FibreParameters::declare_parameters(prm);
     anatomy::AnatomyParameters::declare_parameters(prm);
     anatomy::MotorUnitParameters::declare_parameters(prm);
+    recruitment::RecruitmentParameters::declare_parameters(prm);
     mechanics::MechanicsParameters::declare_parameters(prm);
+    coupling::CouplingParameters::declare_parameters(prm);
+    coupling::OutputParameters::declare_parameters(prm);
   }
 
   void AllParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     general.parse_parameters(prm);
+    fibres.parse_parameters(prm);
     anatomy.parse_parameters(prm);
     motor_units.parse_parameters(prm);
+    recruitment.parse_parameters(prm);
     mechanics.parse_parameters(prm);
+    coupling.parse_parameters(prm);
+    output.parse_parameters(prm);
   }
 
   AllParameters AllParameters::read(const std::string &filename, const std::vector<std::string> &overrides)

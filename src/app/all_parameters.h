@@ -3,8 +3,11 @@
 #include "mechanics/parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
+#include "fiber/parameters.h"
 #include "anatomy/motor_unit_parameters.h"
 #include "anatomy/parameters.h"
+#include "recruitment/parameters.h"
+#include "coupling/parameters.h"
 
 #include <string>
 #include <vector>
@@ -33,9 +36,13 @@ namespace musculus
   struct AllParameters
   {
     GeneralParameters general;
+    fiber::FibreParameters fibres;
     anatomy::AnatomyParameters anatomy;
     anatomy::MotorUnitParameters motor_units;
+    recruitment::RecruitmentParameters recruitment;
     mechanics::MechanicsParameters mechanics;
+    coupling::CouplingParameters coupling;
+    coupling::OutputParameters output;
 
     /// Declares every subsection and entry in @p prm.
     static void declare_parameters(dealii::ParameterHandler &prm);

@@ -15,9 +15,13 @@
 namespace musculus::app
 {
   void add_print_parameters_command(CLI::App &program);
-  void add_mechanics_command(CLI::App &program);
+  void add_fiber_command(CLI::App &program);
+  void add_fiber_cv_command(CLI::App &program);
   void add_motor_units_command(CLI::App &program);
   void add_cell_command(CLI::App &program);
+  void add_firings_command(CLI::App &program);
+  void add_mechanics_command(CLI::App &program);
+  void add_run_command(CLI::App &program);
 
 
   /**

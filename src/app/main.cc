@@ -22,9 +22,13 @@ int main(int argc, char **argv)
   program.set_help_all_flag("--help-all", "Print the help of every subcommand");
 
   musculus::app::add_print_parameters_command(program);
-  musculus::app::add_mechanics_command(program);
+  musculus::app::add_fiber_command(program);
+  musculus::app::add_fiber_cv_command(program);
   musculus::app::add_motor_units_command(program);
   musculus::app::add_cell_command(program);
+  musculus::app::add_firings_command(program);
+  musculus::app::add_mechanics_command(program);
+  musculus::app::add_run_command(program);
 
 
   const std::string command = argc > 1 ? std::string(argv[1]) : std::string();

@@ -2,7 +2,32 @@ musculus_add_test(test_motor_units
   SOURCES motor_units_pool_test.cc
   LIBS musculus::anatomy
   LABELS unit quick)
+
+musculus_add_test(test_anatomy_mesh
+  SOURCES ta_mesh_test.cc
+  LIBS musculus::anatomy
+  LABELS verification quick)
 musculus_add_test(test_motor_units_command
   SOURCES motor_units_command_test.cc
   LIBS musculus::io nlohmann_json::nlohmann_json
+  LABELS unit quick)
+
+musculus_add_test(test_anatomy_exgrid
+  SOURCES exgrid_test.cc
+  LIBS musculus::anatomy
+  LABELS verification quick)
+
+musculus_add_test(test_anatomy_embedding
+  SOURCES embedding_test.cc
+  LIBS musculus::anatomy
+  LABELS verification quick)
+
+musculus_add_test(test_anatomy_embedding_long
+  SOURCES embedding_long_test.cc
+  LIBS musculus::anatomy
+  LABELS verification long)
+
+musculus_add_test(test_anatomy_unit
+  SOURCES template_test.cc mesh_readers_test.cc anatomy_output_test.cc
+  LIBS musculus::anatomy
   LABELS unit quick)

@@ -1,0 +1,145 @@
+/**
+ * `musculus fiber-cv`: the grid-convergence study of the conduction velocity (SPEC.md section 5):
+ * one fibre per resolution, one firing at the midpoint, CV vs points per mm, and the observed
+ * order.
+ */
+#include "app/commands.h"
+#include "fiber/analysis.h"
+#include "fiber/fibre_group.h"
+#include "fiber/fibre_type.h"
+#include "io/csv.h"
+#include "io/input_error.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+
+namespace musculus::app
+{
+  namespace
+  {
+    struct FiberCvOptions
+    {
+      ParameterFileOptions parameters;
+      std::string type                = "fast";
+      double length                   = 32;
+      std::vector<double> resolutions = {2, 4, 8, 16, 32, 64, 128};
+      std::string output              = "cv.csv";
+      double max_time                 = 100;
+    };
+
+    /// Every node has its first upstroke and none is still rising.
+    bool all_activated(const fiber::Fibre &f)
+    {
+      for (const auto &d : f.upstrokes())
+        if (d.times().empty() || d.in_upstroke())
+          return false;
+      return true;
+    }
+
+    std::vector<double>
+    study(const std::string &type, const FiberCvOptions &o, const AllParameters &all)
+    {
+      const auto cell = fiber::fibre_cell_model(type, all.fibres);
+      fiber::FibreGroup group;
+      for (const double r : o.resolutions)
+        {
+          fiber::Fibre f = fiber::make_fibre(cell, all.fibres, o.length, r);
+          f.set_firing_times({0.0});
+          group.add(std::move(f));
+        }
+      // Advance in 1 ms chunks until the action potential has passed every node.
+      for (double t = 1; t <= o.max_time; t += 1)
+        {
+          group.advance(t, all.general.n_threads);
+          bool done = true;
+          for (unsigned int k = 0; k < group.n_fibres(); ++k)
+            done = done && all_activated(group[k]);
+          if (done)
+            break;
+        }
+      std::vector<double> cv;
+      for (unsigned int k = 0; k < group.n_fibres(); ++k)
+        {
+          for (const auto &w : fiber::check_firings(group[k]))
+            std::cerr << "musculus fiber-cv: warning: " << o.resolutions[k] << " points/mm: " << w
+                      << "\n";
+          cv.push_back(group[k].conduction_velocity().mean());
+        }
+      return cv;
+    }
+
+    void run_fiber_cv(const FiberCvOptions &o)
+    {
+      const AllParameters all = o.parameters.read();
+      for (const double r : o.resolutions)
+        if (!(r >= 1))
+          throw InputError("--resolutions: " + std::to_string(r) +
+                           " points per mm is below 1 point per mm");
+      const std::vector<std::string> types = o.type == "both"
+                                               ? std::vector<std::string>{"fast", "slow"}
+                                               : std::vector<std::string>{o.type};
+      for (const auto &type : types)
+        {
+          const auto start = std::chrono::steady_clock::now();
+          const auto cv    = study(type, o, all);
+          const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+          std::string file = o.output;
+          if (types.size() > 1)
+            {
+              const std::filesystem::path p(o.output);
+              file = (p.parent_path() / (p.stem().string() + "_" + type + p.extension().string()))
+                       .string();
+            }
+          std::vector<std::vector<double>> rows;
+          std::cout << "conduction velocity, " << type << " fibre, " << o.length << " mm (" << wall
+                    << " s)\n"
+                    << std::setw(14) << "points_per_mm" << std::setw(14) << "cv_m_per_s"
+                    << std::setw(16) << "observed_order\n";
+          for (std::size_t k = 0; k < cv.size(); ++k)
+            {
+              rows.push_back({o.resolutions[k], cv[k]});
+              std::cout << std::setw(14) << o.resolutions[k] << std::setw(14)
+                        << std::setprecision(6) << cv[k];
+              if (k >= 2)
+                std::cout << std::setw(14) << std::setprecision(3)
+                          << fiber::observed_order(cv[k - 2], cv[k - 1], cv[k]);
+              std::cout << "\n";
+            }
+          if (cv.size() >= 3)
+            std::cout << "observed order of convergence (finest three): p = "
+                      << std::setprecision(3)
+                      << fiber::observed_order(cv[cv.size() - 3], cv[cv.size() - 2], cv.back())
+                      << "\n";
+          io::write_csv(file, {"points_per_mm", "cv_m_per_s"}, rows);
+          std::cout << "wrote " << file << "\n";
+        }
+      std::cout << "plot: python3 tools/plot_cv.py OUT.png "
+                << (types.size() > 1 ? "CV_fast.csv CV_slow.csv" : o.output) << "\n";
+    }
+  } // namespace
+
+  void add_fiber_cv_command(CLI::App &program)
+  {
+    auto *command = program.add_subcommand(
+      "fiber-cv", "Grid-convergence study of the conduction velocity (SPEC.md section 5)");
+    auto o = std::make_shared<FiberCvOptions>();
+    o->parameters.add_to(*command);
+    command->add_option("--type", o->type, "fast, slow or both")
+      ->check(CLI::IsMember({"fast", "slow", "both"}));
+    command->add_option("--length", o->length, "Fibre length (mm)");
+    command->add_option("--resolutions", o->resolutions, "Points per mm, comma separated")
+      ->delimiter(',');
+    command->add_option("--output",
+                        o->output,
+                        "CSV file (points_per_mm,cv_m_per_s); with --type both, "
+                        "_fast and _slow are appended to its stem");
+    command->add_option("--max-time",
+                        o->max_time,
+                        "Longest simulated time (ms) to wait for the activation");
+    command->callback([o]() { run_fiber_cv(*o); });
+  }
+} // namespace musculus::app
