@@ -7,5 +7,6 @@ output=${2:-output}
 mkdir -p "$output"
 "$build/musculus" cell --model shorten-fast --stimulus single --duration 100 --output-interval 0.05 \
   --output "$output/cell_twitch.csv"
-python3 tools/plot_cell.py "$output/cell_twitch.csv" "$output/cell_twitch.png"
+python=${MUSCULUS_PYTHON:-/usr/bin/python3}  # Debian's, with python3-matplotlib
+"$python" tools/plot_cell.py "$output/cell_twitch.csv" "$output/cell_twitch.png"
 echo "wrote $output/cell_twitch.csv and $output/cell_twitch.png"
