@@ -15,11 +15,11 @@ namespace musculus::testing
   /// Summary numbers of a fibre set, for the report and the scaling checks.
   struct EmbeddingSummary
   {
-    std::size_t n_fibres = 0;
-    std::size_t n_points = 0;
-    double median_spacing       = 0; ///< median nearest-neighbour seed distance in the lattice plane
+    std::size_t n_fibres  = 0;
+    std::size_t n_points  = 0;
+    double median_spacing = 0; ///< median nearest-neighbour seed distance in the lattice plane
     double median_local_spacing = 0; ///< the same, perpendicular to the local fibre direction
-    double min_separation = 0; ///< smallest distance between two fibres at a midpoint
+    double min_separation       = 0; ///< smallest distance between two fibres at a midpoint
     double min_length = 0, max_length = 0, mean_length = 0;
   };
 
@@ -80,14 +80,17 @@ namespace musculus::testing
         summary.max_length = std::max(summary.max_length, fibre.arc_length);
         summary.mean_length += fibre.arc_length / set.fibres.size();
         seeds.push_back(first.x);
-        directions.push_back(fibre_direction(e0, face_to_cell(2 * e0.fibre.axis + (e0.fibre.reversed ? 1 : 0), 0.5, 0.5)));
+        directions.push_back(
+          fibre_direction(e0,
+                          face_to_cell(2 * e0.fibre.axis + (e0.fibre.reversed ? 1 : 0), 0.5, 0.5)));
         local_directions.push_back(fibre_direction(e0, first.xi));
         seed_chain.push_back(chain);
       }
 
-    // Neighbour spacing: for each seed, the nearest other seed on the same start face, measured in the
-    // plane of the lattice (normal to the fibre direction at the face centre: a square lattice of pitch d
-    // has it d) and perpendicular to the seed's own fibre direction (smaller where fibres fan out).
+    // Neighbour spacing: for each seed, the nearest other seed on the same start face, measured in
+    // the plane of the lattice (normal to the fibre direction at the face centre: a square lattice
+    // of pitch d has it d) and perpendicular to the seed's own fibre direction (smaller where
+    // fibres fan out).
     const auto median_nearest = [&](const std::vector<dealii::Tensor<1, 3>> &normal) {
       std::vector<double> nearest;
       for (unsigned int i = 0; i < seeds.size(); ++i)
@@ -97,8 +100,9 @@ namespace musculus::testing
             if (j != i && seed_chain[j] == seed_chain[i])
               {
                 const dealii::Tensor<1, 3> delta = seeds[j] - seeds[i];
-                const double               along = delta * normal[i];
-                best = std::min(best, std::sqrt(std::max(0.0, delta.norm_square() - along * along)));
+                const double along               = delta * normal[i];
+                best =
+                  std::min(best, std::sqrt(std::max(0.0, delta.norm_square() - along * along)));
               }
           if (best < 1e300)
             nearest.push_back(best);

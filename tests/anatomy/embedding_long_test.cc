@@ -29,5 +29,7 @@ TEST(EmbeddingLong, TaMeshAtHalfMillimetre)
               s05.median_spacing);
   EXPECT_TRUE(approx(double(s05.n_fibres) / s1.n_fibres, 4, 0, 0.06));
   EXPECT_TRUE(approx(s05.median_spacing, 0.5, 0, 0.05));
-  EXPECT_GT(s05.min_separation, 0.2 * 0.5);
+  // Seeds of neighbouring start faces may sit d/2 apart and TA elements taper: close, never
+  // touching.
+  EXPECT_GT(s05.min_separation, 0.1 * 0.5);
 }

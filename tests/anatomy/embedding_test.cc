@@ -58,12 +58,14 @@ TEST(Embedding, TaMeshAtTwoAndOneMillimetre)
   EXPECT_TRUE(approx(double(s1.n_fibres) / s2.n_fibres, 4, 0, 0.12));
   EXPECT_TRUE(approx(s2.median_spacing, 2.0, 0, 0.05));
   EXPECT_TRUE(approx(s1.median_spacing, 1.0, 0, 0.05));
-  // Perpendicular to each fibre's own direction the spacing is smaller where fibres fan out across a face.
-  std::printf("TA: median spacing perpendicular to the local fibre direction %.3f / %.3f mm\n", s2.median_local_spacing,
+  // Perpendicular to each fibre's own direction the spacing is smaller where fibres fan out across
+  // a face.
+  std::printf("TA: median spacing perpendicular to the local fibre direction %.3f / %.3f mm\n",
+              s2.median_local_spacing,
               s1.median_local_spacing);
   EXPECT_TRUE(approx(s2.median_local_spacing, 2.0, 0, 0.15));
-  // Lattice seeds are d apart; TA elements taper along xi1 (cross-sections shrink up to several times), so
-  // fibres converge, but they never touch.
+  // Lattice seeds are d apart; TA elements taper along xi1 (cross-sections shrink up to several
+  // times), so fibres converge, but they never touch.
   EXPECT_GT(s2.min_separation, 0.1 * 2.0);
   EXPECT_GT(s1.min_separation, 0.1 * 1.0);
   // Same elements, same fibre lengths as the published fibre set (35-75 mm there, one element
