@@ -253,11 +253,12 @@ namespace musculus::recruitment
     Firings firings(m);
     const bool piecewise = excitation->piecewise_constant();
 #ifdef _OPENMP
-    // Threads pay off only for enough work (grid evaluations): short increments of small pools, as in
-    // the coupled driver, run serially. Either way each MU is computed alone, so the result is the same.
-    const double work     = m * std::max(1.0, (t_end - t_now) / settings.search_step);
-    const int    threads  = n_threads == 0 ? omp_get_max_threads() : static_cast<int>(n_threads);
-    const bool   parallel = threads > 1 && work > 1e5;
+    // Threads pay off only for enough work (grid evaluations): short increments of small pools, as
+    // in the coupled driver, run serially. Either way each MU is computed alone, so the result is
+    // the same.
+    const double work   = m * std::max(1.0, (t_end - t_now) / settings.search_step);
+    const int threads   = n_threads == 0 ? omp_get_max_threads() : static_cast<int>(n_threads);
+    const bool parallel = threads > 1 && work > 1e5;
 #  pragma omp parallel for schedule(dynamic) num_threads(threads) if (parallel)
 #endif
     for (int i = 0; i < m; ++i)
