@@ -4,18 +4,20 @@
 
 #include <cmath>
 #include <cstdio>
+#include <sstream>
 #include <string>
 #include <sys/wait.h>
-#include <sstream>
 
 namespace musculus::testing
 {
   /**
-   * |actual - expected| <= abs_tol + rel_tol * |expected|, as a gtest assertion result that prints both
-   * values, the difference and the tolerances.
+   * |actual - expected| <= abs_tol + rel_tol * |expected|, as a gtest assertion result that prints
+   * both values, the difference and the tolerances.
    */
-  inline ::testing::AssertionResult
-  approx(const double actual, const double expected, const double abs_tol, const double rel_tol = 0.0)
+  inline ::testing::AssertionResult approx(const double actual,
+                                           const double expected,
+                                           const double abs_tol,
+                                           const double rel_tol = 0.0)
   {
     const double difference = std::abs(actual - expected);
     const double tolerance  = abs_tol + rel_tol * std::abs(expected);
@@ -41,7 +43,7 @@ namespace musculus::testing
     if (pipe == nullptr)
       return -1;
     std::string text;
-    char        buffer[4096];
+    char buffer[4096];
     while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr)
       text += buffer;
     const int status = ::pclose(pipe);

@@ -8,17 +8,19 @@ namespace musculus
   void GeneralParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("General");
-    prm.declare_entry("Random seed",
-                      "1",
-                      dealii::Patterns::Integer(0),
-                      "Seed of the one random generator behind every random choice (MU territories, "
-                      "firing-time variability); the same seed and inputs give the same outputs. "
-                      "SPEC.md section 3.");
-    prm.declare_entry("Threads",
-                      "0",
-                      dealii::Patterns::Integer(0, 1024),
-                      "Number of threads for the fibre computations; 0 uses every core. Results do not "
-                      "depend on it.");
+    prm.declare_entry(
+      "Random seed",
+      "1",
+      dealii::Patterns::Integer(0),
+      "Seed of the one random generator behind every random choice (MU territories, "
+      "firing-time variability); the same seed and inputs give the same outputs. "
+      "SPEC.md section 3.");
+    prm.declare_entry(
+      "Threads",
+      "0",
+      dealii::Patterns::Integer(0, 1024),
+      "Number of threads for the fibre computations; 0 uses every core. Results do not "
+      "depend on it.");
     prm.leave_subsection();
   }
 
@@ -54,7 +56,8 @@ namespace musculus
     output.parse_parameters(prm);
   }
 
-  AllParameters AllParameters::read(const std::string &filename, const std::vector<std::string> &overrides)
+  AllParameters AllParameters::read(const std::string &filename,
+                                    const std::vector<std::string> &overrides)
   {
     dealii::ParameterHandler prm;
     declare_parameters(prm);

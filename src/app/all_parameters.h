@@ -2,12 +2,12 @@
 
 #include "mechanics/parameters.h"
 
-#include <deal.II/base/parameter_handler.h>
-#include "fiber/parameters.h"
 #include "anatomy/motor_unit_parameters.h"
 #include "anatomy/parameters.h"
-#include "recruitment/parameters.h"
 #include "coupling/parameters.h"
+#include "fiber/parameters.h"
+#include "recruitment/parameters.h"
+#include <deal.II/base/parameter_handler.h>
 
 #include <string>
 #include <vector>
@@ -19,13 +19,14 @@ namespace musculus
    */
   struct GeneralParameters
   {
-    /// One seed fixes every random choice (SPEC.md section 3): MU territories, firing-time variability.
+    /// One seed fixes every random choice (SPEC.md section 3): MU territories, firing-time
+    /// variability.
     unsigned int random_seed = 1;
     /// Number of threads for the fibres (0: as many as cores).
     unsigned int n_threads = 0;
 
     static void declare_parameters(dealii::ParameterHandler &prm);
-    void        parse_parameters(dealii::ParameterHandler &prm);
+    void parse_parameters(dealii::ParameterHandler &prm);
   };
 
   /**
@@ -50,9 +51,10 @@ namespace musculus
     void parse_parameters(dealii::ParameterHandler &prm);
 
     /**
-     * Declares, reads @p filename (may be empty: defaults) with @p overrides, and parses; every error is
-     * an InputError naming the file, line, entry and expected pattern.
+     * Declares, reads @p filename (may be empty: defaults) with @p overrides, and parses; every
+     * error is an InputError naming the file, line, entry and expected pattern.
      */
-    static AllParameters read(const std::string &filename, const std::vector<std::string> &overrides);
+    static AllParameters read(const std::string &filename,
+                              const std::vector<std::string> &overrides);
   };
 } // namespace musculus

@@ -25,12 +25,12 @@ namespace musculus::app
 
 
   /**
-   * The options every subcommand that reads a parameter file has: an optional positional FILE.prm and
-   * repeatable `-p 'Subsection/Entry=value'` overrides.
+   * The options every subcommand that reads a parameter file has: an optional positional FILE.prm
+   * and repeatable `-p 'Subsection/Entry=value'` overrides.
    */
   struct ParameterFileOptions
   {
-    std::string              filename;
+    std::string filename;
     std::vector<std::string> overrides;
 
     /// Adds the FILE positional and -p/--parameter options to @p command.

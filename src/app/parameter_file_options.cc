@@ -4,7 +4,9 @@ namespace musculus::app
 {
   void ParameterFileOptions::add_to(CLI::App &command)
   {
-    command.add_option("parameter_file", filename, "Parameter file (.prm or .json); see print-parameters");
+    command.add_option("parameter_file",
+                       filename,
+                       "Parameter file (.prm or .json); see print-parameters");
     command.add_option("-p,--parameter",
                        overrides,
                        "Override one entry: 'Subsection/Entry=value' (repeatable)");

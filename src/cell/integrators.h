@@ -35,16 +35,17 @@ namespace musculus::cell
 
   /**
    * Default scheme of the fast path, chosen by measurement against CVODE (rtol 1e-10) on a 100 ms
-   * Shorten twitch: at equal step rush-larsen-heun is 10–20 times more accurate than rush-larsen-euler
-   * for twice the cost (max |vS - vS_ref| 0.0076 vs 0.135 mV at dt = 1e-4 ms).
+   * Shorten twitch: at equal step rush-larsen-heun is 10–20 times more accurate than
+   * rush-larsen-euler for twice the cost (max |vS - vS_ref| 0.0076 vs 0.135 mV at dt = 1e-4 ms).
    */
   constexpr FastScheme default_fast_scheme = FastScheme::rush_larsen_heun;
   /**
-   * Default step of the fast scheme (ms). The explicit (non-Rush–Larsen) states bound it: Ca2+ exchange
-   * with the tiny terminal-cisterna volume V_SR1 (4.3e-4 um^3; SR diffusion tau_SR_R / V_SR1 = 1700/ms
-   * at rest, RyR release i2 O / V_SR1 far above that during a twitch) makes rush-larsen-heun unstable
-   * above about 5e-4 ms for shorten-fast. At 1e-4 ms (a factor 5 below the limit) a 100 ms twitch stays
-   * within 0.008 mV (fast) and 0.013 mV (slow) of CVODE, peak A_2 within 1e-6 relative.
+   * Default step of the fast scheme (ms). The explicit (non-Rush–Larsen) states bound it: Ca2+
+   * exchange with the tiny terminal-cisterna volume V_SR1 (4.3e-4 um^3; SR diffusion tau_SR_R /
+   * V_SR1 = 1700/ms at rest, RyR release i2 O / V_SR1 far above that during a twitch) makes
+   * rush-larsen-heun unstable above about 5e-4 ms for shorten-fast. At 1e-4 ms (a factor 5 below
+   * the limit) a 100 ms twitch stays within 0.008 mV (fast) and 0.013 mV (slow) of CVODE, peak A_2
+   * within 1e-6 relative.
    */
   constexpr double default_fast_dt = 1e-4;
 

@@ -11,8 +11,8 @@
 namespace musculus::io
 {
   AtomicFile::AtomicFile(const std::string &filename_)
-    : filename(filename_)
-    , temporary(filename_ + ".tmp." + std::to_string(::getpid()))
+      : filename(filename_)
+      , temporary(filename_ + ".tmp." + std::to_string(::getpid()))
   {
     out.open(temporary, std::ios::out | std::ios::trunc);
     if (!out)

@@ -7,9 +7,9 @@ namespace musculus::io
 {
   /**
    * An output file that is never left half-written: the content goes to a temporary file beside the
-   * target, and commit() renames it over the target (an atomic operation on POSIX file systems). If the
-   * object is destroyed without commit() (an exception, Ctrl-C), the temporary file is removed and the
-   * target keeps its previous content.
+   * target, and commit() renames it over the target (an atomic operation on POSIX file systems). If
+   * the object is destroyed without commit() (an exception, Ctrl-C), the temporary file is removed
+   * and the target keeps its previous content.
    */
   class AtomicFile
   {
@@ -17,7 +17,7 @@ namespace musculus::io
     /// Opens the temporary file; throws InputError if the directory is not writable.
     explicit AtomicFile(const std::string &filename);
     ~AtomicFile();
-    AtomicFile(const AtomicFile &) = delete;
+    AtomicFile(const AtomicFile &)            = delete;
     AtomicFile &operator=(const AtomicFile &) = delete;
 
     /// The stream to write to (owned by this object).
@@ -29,10 +29,10 @@ namespace musculus::io
     const std::string &target() const { return filename; }
 
   private:
-    std::string   filename;
-    std::string   temporary;
+    std::string filename;
+    std::string temporary;
     std::ofstream out;
-    bool          committed = false;
+    bool committed = false;
   };
 
   /// Creates the directory (and parents) if missing; throws InputError naming it if that fails.

@@ -23,8 +23,8 @@ namespace musculus::io
     std::vector<std::string> split(const std::string &line)
     {
       std::vector<std::string> fields;
-      std::stringstream        ss(line);
-      std::string              field;
+      std::stringstream ss(line);
+      std::string field;
       while (std::getline(ss, field, ','))
         fields.push_back(trim(field));
       if (!line.empty() && line.back() == ',')
@@ -41,9 +41,9 @@ namespace musculus::io
   } // namespace
 
   CsvWriter::CsvWriter(const std::string &filename_, const std::vector<std::string> &columns)
-    : filename(filename_)
-    , out(filename_, std::ios::out | std::ios::trunc)
-    , n_cols(columns.size())
+      : filename(filename_)
+      , out(filename_, std::ios::out | std::ios::trunc)
+      , n_cols(columns.size())
   {
     if (!out)
       throw InputError("cannot write output file '" + filename + "': " + std::strerror(errno));
@@ -56,8 +56,8 @@ namespace musculus::io
   void CsvWriter::write_row(const std::vector<double> &values)
   {
     if (values.size() != n_cols)
-      throw std::logic_error("CsvWriter: row of " + std::to_string(values.size()) +
-                             " values for " + std::to_string(n_cols) + " columns in " + filename);
+      throw std::logic_error("CsvWriter: row of " + std::to_string(values.size()) + " values for " +
+                             std::to_string(n_cols) + " columns in " + filename);
     write_line(out, values);
     out.flush();
   }
@@ -70,8 +70,8 @@ namespace musculus::io
     std::string have;
     for (const auto &c : columns)
       have += (have.empty() ? "" : ",") + c;
-    throw InputError("CSV file '" + filename + "' has no column '" + name + "' (its header is: " +
-                     have + ")");
+    throw InputError("CSV file '" + filename + "' has no column '" + name +
+                     "' (its header is: " + have + ")");
   }
 
   CsvTable read_csv(const std::string &filename, const std::vector<std::string> &required_columns)
@@ -79,10 +79,10 @@ namespace musculus::io
     std::ifstream in(filename);
     if (!in)
       throw InputError("cannot read CSV file '" + filename + "': " + std::strerror(errno));
-    CsvTable    table;
+    CsvTable table;
     table.filename = filename;
     std::string line;
-    unsigned    line_number = 0;
+    unsigned line_number = 0;
     while (std::getline(in, line))
       {
         ++line_number;
@@ -103,7 +103,7 @@ namespace musculus::io
         for (std::size_t i = 0; i < fields.size(); ++i)
           {
             std::size_t used = 0;
-            double      v    = 0;
+            double v         = 0;
             try
               {
                 v = std::stod(fields[i], &used);
@@ -127,8 +127,8 @@ namespace musculus::io
     return table;
   }
 
-  void write_csv(const std::string                      &filename,
-                 const std::vector<std::string>         &columns,
+  void write_csv(const std::string &filename,
+                 const std::vector<std::string> &columns,
                  const std::vector<std::vector<double>> &rows)
   {
     AtomicFile file(filename);

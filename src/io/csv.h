@@ -7,13 +7,14 @@
 namespace musculus::io
 {
   /**
-   * A CSV file written row by row as a run goes: every row is flushed, so a stopped run leaves every
-   * completed row on disk. For files written in one go, use AtomicFile.
+   * A CSV file written row by row as a run goes: every row is flushed, so a stopped run leaves
+   * every completed row on disk. For files written in one go, use AtomicFile.
    */
   class CsvWriter
   {
   public:
-    /// Creates (or truncates) @p filename and writes the header line. Throws InputError if not writable.
+    /// Creates (or truncates) @p filename and writes the header line. Throws InputError if not
+    /// writable.
     CsvWriter(const std::string &filename, const std::vector<std::string> &columns);
 
     /// Writes one row; its length must equal the number of columns.
@@ -22,16 +23,16 @@ namespace musculus::io
     std::size_t n_columns() const { return n_cols; }
 
   private:
-    std::string   filename;
+    std::string filename;
     std::ofstream out;
-    std::size_t   n_cols;
+    std::size_t n_cols;
   };
 
   /// A numeric table read from a CSV file with a header line.
   struct CsvTable
   {
-    std::string                      filename;
-    std::vector<std::string>         columns;
+    std::string filename;
+    std::vector<std::string> columns;
     std::vector<std::vector<double>> rows;
 
     /// Index of a column by name; throws InputError naming the file and the columns it has.
@@ -40,13 +41,14 @@ namespace musculus::io
 
   /**
    * Reads a CSV file whose first line names the columns and whose other lines are numbers. Lines
-   * starting with '#' and empty lines are skipped. Throws InputError naming the file and line of any
-   * malformed entry, and the file itself if it is missing or has none of @p required_columns.
+   * starting with '#' and empty lines are skipped. Throws InputError naming the file and line of
+   * any malformed entry, and the file itself if it is missing or has none of @p required_columns.
    */
-  CsvTable read_csv(const std::string &filename, const std::vector<std::string> &required_columns = {});
+  CsvTable read_csv(const std::string &filename,
+                    const std::vector<std::string> &required_columns = {});
 
   /// Writes a whole table atomically (see AtomicFile), 10 significant digits.
-  void write_csv(const std::string                      &filename,
-                 const std::vector<std::string>         &columns,
+  void write_csv(const std::string &filename,
+                 const std::vector<std::string> &columns,
                  const std::vector<std::vector<double>> &rows);
 } // namespace musculus::io

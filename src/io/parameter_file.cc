@@ -15,7 +15,8 @@ namespace musculus::io
       std::ostringstream out;
       e.print_info(out);
       std::string text = out.str();
-      // deal.II prefixes the information with a blank line and indents it; keep it readable on one screen.
+      // deal.II prefixes the information with a blank line and indents it; keep it readable on one
+      // screen.
       while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
         text.pop_back();
       const auto first = text.find_first_not_of("\n ");
@@ -24,7 +25,8 @@ namespace musculus::io
 
     bool ends_with(const std::string &s, const std::string &suffix)
     {
-      return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+      return s.size() >= suffix.size() &&
+             s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
     }
   } // namespace
 
@@ -32,14 +34,15 @@ namespace musculus::io
   {
     const auto equal = override_text.find('=');
     if (equal == std::string::npos || equal == 0)
-      throw InputError("override '" + override_text +
-                       "': expected 'Subsection/Entry=value' (for example -p 'Fibres/Points per mm=8')");
+      throw InputError(
+        "override '" + override_text +
+        "': expected 'Subsection/Entry=value' (for example -p 'Fibres/Points per mm=8')");
     const std::string path  = override_text.substr(0, equal);
     const std::string value = override_text.substr(equal + 1);
 
     std::vector<std::string> parts;
-    std::stringstream        ss(path);
-    std::string              part;
+    std::stringstream ss(path);
+    std::string part;
     while (std::getline(ss, part, '/'))
       parts.push_back(part);
 
@@ -63,8 +66,8 @@ namespace musculus::io
       prm.leave_subsection();
   }
 
-  void read_parameters(dealii::ParameterHandler       &prm,
-                       const std::string              &filename,
+  void read_parameters(dealii::ParameterHandler &prm,
+                       const std::string &filename,
                        const std::vector<std::string> &overrides)
   {
     if (!filename.empty())

@@ -9,7 +9,7 @@ namespace musculus::io
   {
     std::string format_duration(const double seconds)
     {
-      char      buffer[32];
+      char buffer[32];
       const int s = static_cast<int>(seconds + 0.5);
       if (s >= 3600)
         std::snprintf(buffer, sizeof(buffer), "%dh%02dm", s / 3600, (s % 3600) / 60);
@@ -22,12 +22,13 @@ namespace musculus::io
   } // namespace
 
   Progress::Progress(const double t_end_, std::string label_, const double log_interval_s)
-    : t_end(t_end_)
-    , label(std::move(label_))
-    , log_interval(log_interval_s)
-    , terminal(::isatty(STDERR_FILENO) != 0)
-    , start(std::chrono::steady_clock::now())
-  {}
+      : t_end(t_end_)
+      , label(std::move(label_))
+      , log_interval(log_interval_s)
+      , terminal(::isatty(STDERR_FILENO) != 0)
+      , start(std::chrono::steady_clock::now())
+  {
+  }
 
   double Progress::elapsed() const
   {

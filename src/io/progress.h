@@ -7,8 +7,9 @@ namespace musculus::io
 {
   /**
    * A one-line progress display for long runs on the terminal: simulated time, wall time, estimated
-   * time left and a free-form field (e.g. the current force). Redraws in place with '\r' when standard
-   * error is a terminal; otherwise prints a line at most every @p log_interval_s seconds (for logs, CI).
+   * time left and a free-form field (e.g. the current force). Redraws in place with '\r' when
+   * standard error is a terminal; otherwise prints a line at most every @p log_interval_s seconds
+   * (for logs, CI).
    */
   class Progress
   {
@@ -26,11 +27,11 @@ namespace musculus::io
     double elapsed() const;
 
   private:
-    double                                t_end;
-    std::string                           label;
-    double                                log_interval;
-    bool                                  terminal;
+    double t_end;
+    std::string label;
+    double log_interval;
+    bool terminal;
     std::chrono::steady_clock::time_point start;
-    double                                last_print = -1e300;
+    double last_print = -1e300;
   };
 } // namespace musculus::io

@@ -59,7 +59,7 @@ TEST(Csv, MissingColumnAndMissingFileAreInputErrors)
 
 TEST(Csv, WriterFlushesEveryRow)
 {
-  const std::string           path = temporary_path("rows.csv");
+  const std::string path = temporary_path("rows.csv");
   musculus::io::CsvWriter writer(path, {"a", "b"});
   writer.write_row({1, 2});
   // Read while the writer is still open: the row must already be on disk.

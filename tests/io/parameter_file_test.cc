@@ -45,8 +45,9 @@ TEST(ParameterFile, FileAndOverrideAreApplied)
 
 TEST(ParameterFile, WrongValueNamesFileLineEntryAndPattern)
 {
-  const auto path = write_prm("bad_value.prm", "\nsubsection General\n  set Random seed = -3\nend\n");
-  const auto m    = error_of(path);
+  const auto path =
+    write_prm("bad_value.prm", "\nsubsection General\n  set Random seed = -3\nend\n");
+  const auto m = error_of(path);
   EXPECT_NE(m.find(path), std::string::npos) << m;
   EXPECT_NE(m.find("3"), std::string::npos) << m; // line 3
   EXPECT_NE(m.find("Random seed"), std::string::npos) << m;
@@ -62,7 +63,8 @@ TEST(ParameterFile, UnknownEntryAndMissingFileAreRejected)
 
 TEST(ParameterFile, BadOverridesAreRejected)
 {
-  EXPECT_NE(error_of("", {"General/Random seed"}).find("Subsection/Entry=value"), std::string::npos);
+  EXPECT_NE(error_of("", {"General/Random seed"}).find("Subsection/Entry=value"),
+            std::string::npos);
   EXPECT_NE(error_of("", {"General/Nonsense=1"}).find("Nonsense"), std::string::npos);
   EXPECT_NE(error_of("", {"General/Random seed=x"}).find("Random seed"), std::string::npos);
 }
