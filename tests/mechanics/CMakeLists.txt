@@ -2,8 +2,9 @@ musculus_add_test(test_mechanics
   SOURCES main.cc material_test.cc solver_test.cc
   LIBS musculus::mechanics
   LABELS verification quick)
+# No MPI in this test program (gtest_main): an MPI singleton's environment would break the nested mpirun.
 musculus_add_test(test_mechanics_command
-  SOURCES main.cc command_test.cc
+  SOURCES command_test.cc
   LIBS musculus::mechanics
   LABELS regression quick)
 musculus_add_test(test_mechanics_convergence
