@@ -7,6 +7,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/shell.h"
 #include "recruitment/firing_times.h"
 #include "recruitment/fuglevand.h"
 #include "recruitment/statistics.h"
@@ -24,27 +25,7 @@ namespace musculus::app
 {
   namespace
   {
-    std::string shell_quote(const std::string &text)
-    {
-      std::string quoted = "'";
-      for (const char c : text)
-        quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-      return quoted + "'";
-    }
 
-    /**
-     * The Python for the plotting scripts: $MUSCULUS_PYTHON if set, else Debian's /usr/bin/python3
-     * (where the python3-matplotlib package is installed, even when another python3 comes first in
-     * PATH), else python3 from PATH.
-     */
-    std::string python()
-    {
-      if (const char *given = std::getenv("MUSCULUS_PYTHON"); given != nullptr && *given != '\0')
-        return shell_quote(given);
-      if (std::ifstream("/usr/bin/python3").good())
-        return "/usr/bin/python3";
-      return "python3";
-    }
 
     struct FiringsOptions
     {
@@ -118,10 +99,10 @@ namespace musculus::app
       if (options.no_plot)
         return;
       const std::string script  = std::string(MUSCULUS_TOOLS_DIR) + "/plot_firings.py";
-      const std::string command = python() + " " + shell_quote(script) + " " +
-                                  shell_quote(dir + "firings.csv") + " " +
-                                  shell_quote(dir + "drive.csv") + " " +
-                                  shell_quote(dir + "firings.png") + " " + std::to_string(m);
+      const std::string command = io::plotting_python() + " " + io::shell_quote(script) + " " +
+                                  io::shell_quote(dir + "firings.csv") + " " +
+                                  io::shell_quote(dir + "drive.csv") + " " +
+                                  io::shell_quote(dir + "firings.png") + " " + std::to_string(m);
       if (std::system(command.c_str()) != 0)
         std::cerr << "musculus firings: warning: the raster plot was not written (" << command
                   << " failed); the CSV files are complete" << std::endl;

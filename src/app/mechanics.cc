@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/shell.h"
 #include "mechanics/geometry.h"
 #include "mechanics/parameters.h"
 #include "mechanics/solver.h"
@@ -97,13 +98,6 @@ namespace musculus::app
                           : std::function<dealii::Point<3>(const dealii::Point<3> &)>());
     }
 
-    std::string shell_quote(const std::string &s)
-    {
-      std::string out = "'";
-      for (const char c : s)
-        out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-      return out + "'";
-    }
 
     void run(const MechanicsOptions &options)
     {
@@ -218,8 +212,10 @@ namespace musculus::app
       if (options.no_plot)
         return;
       const std::string command =
-        "python3 " + shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_force_length.py") + " " +
-        shell_quote(dir + "/force_length.csv") + " " + shell_quote(dir + "/force_length.png");
+        io::plotting_python() + " " +
+        io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_force_length.py") + " " +
+        io::shell_quote(dir + "/force_length.csv") + " " +
+        io::shell_quote(dir + "/force_length.png");
       if (std::system(command.c_str()) != 0)
         std::cerr << "musculus mechanics: warning: the force-length plot was not written ("
                   << command << " failed); the CSV is complete" << std::endl;

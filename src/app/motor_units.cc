@@ -10,6 +10,7 @@
 #include "app/commands.h"
 #include "io/atomic_file.h"
 #include "io/input_error.h"
+#include "io/shell.h"
 
 #include <nlohmann/json.hpp>
 
@@ -37,22 +38,6 @@ namespace musculus::app
       bool no_plot = false;
     };
 
-    std::string shell_quote(const std::string &text)
-    {
-      std::string quoted = "'";
-      for (const char c : text)
-        quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-      return quoted + "'";
-    }
-
-    /// The Python with matplotlib: $MUSCULUS_PYTHON, else Debian's (python3-matplotlib), else
-    /// python3.
-    std::string python()
-    {
-      if (const char *p = std::getenv("MUSCULUS_PYTHON"))
-        return p;
-      return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    }
 
     /// Which compartments are deep and superficial, from the mesh's compartment names.
     anatomy::CompartmentRoles compartment_roles(const anatomy::MuscleMesh &mesh)
@@ -184,8 +169,9 @@ namespace musculus::app
           for (unsigned int i = 0; i < options.plotted.size(); ++i)
             list << (i ? "," : "") << options.plotted[i];
           const std::string command =
-            python() + " " + shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_motor_units.py") +
-            " " + shell_quote(options.output_dir) + " " + shell_quote(dir + "motor_units.png") +
+            io::plotting_python() + " " +
+            io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_motor_units.py") + " " +
+            io::shell_quote(options.output_dir) + " " + io::shell_quote(dir + "motor_units.png") +
             " --motor-units " + list.str() + " > /dev/null";
           plotted = std::system(command.c_str()) == 0;
           if (!plotted)

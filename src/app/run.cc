@@ -8,6 +8,7 @@
 #include "io/atomic_file.h"
 #include "io/input_error.h"
 #include "io/parameter_file.h"
+#include "io/shell.h"
 
 #include <atomic>
 #include <csignal>
@@ -42,20 +43,6 @@ namespace musculus::app
       stop_requested = true;
     }
 
-    std::string shell_quote(const std::string &text)
-    {
-      std::string quoted = "'";
-      for (const char c : text)
-        quoted += (c == '\'') ? std::string("'\\''") : std::string(1, c);
-      return quoted + "'";
-    }
-
-    std::string python()
-    {
-      if (const char *p = std::getenv("MUSCULUS_PYTHON"))
-        return p;
-      return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    }
 
     coupling::SimulationParameters simulation_parameters(const AllParameters &all)
     {
@@ -98,9 +85,9 @@ namespace musculus::app
       run.stop           = &stop_requested;
       run.stop_at        = options.stop_at;
       if (!options.no_plot)
-        run.plot_command = python() + " " +
-                           shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_run.py") + " " +
-                           shell_quote(options.output_dir) + " > /dev/null";
+        run.plot_command = io::plotting_python() + " " +
+                           io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_run.py") + " " +
+                           io::shell_quote(options.output_dir) + " > /dev/null";
 
       coupling::CoupledSimulation simulation(simulation_parameters(all), run);
 
