@@ -10,10 +10,11 @@ target_compile_definitions(musculus_test_support INTERFACE
   MUSCULUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MUSCULUS_PROGRAM="$<TARGET_FILE:musculus>")
 
-# musculus_add_test(<name> SOURCES ... LIBS ... LABELS ... [SIMD]): a GoogleTest executable whose tests
-# ctest discovers one by one, all with the given labels.
+# musculus_add_test(<name> SOURCES ... LIBS ... LABELS ... [SIMD] [PROGRAM]): a GoogleTest executable whose
+# tests ctest discovers one by one, all with the given labels. PROGRAM: the tests run the musculus program,
+# so it is built first (only those tests wait for it).
 function(musculus_add_test name)
-  cmake_parse_arguments(ARG "SIMD" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "SIMD;PROGRAM" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   if(ARG_SIMD)
     musculus_setup_target(${name} SIMD)
@@ -21,7 +22,9 @@ function(musculus_add_test name)
     musculus_setup_target(${name})
   endif()
   target_link_libraries(${name} ${ARG_LIBS} musculus_test_support GTest::gtest GTest::gtest_main)
-  add_dependencies(${name} musculus)
+  if(ARG_PROGRAM)
+    add_dependencies(${name} musculus)
+  endif()
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 600)
   endif()
@@ -43,3 +46,4 @@ add_subdirectory(cell)
 add_subdirectory(fiber)
 add_subdirectory(mechanics)
 add_subdirectory(recruitment)
+add_subdirectory(regression)

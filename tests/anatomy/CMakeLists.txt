@@ -10,7 +10,8 @@ musculus_add_test(test_anatomy_mesh
 musculus_add_test(test_motor_units_command
   SOURCES motor_units_command_test.cc
   LIBS musculus::io nlohmann_json::nlohmann_json
-  LABELS unit quick)
+  LABELS unit quick
+  PROGRAM)
 
 musculus_add_test(test_anatomy_exgrid
   SOURCES exgrid_test.cc

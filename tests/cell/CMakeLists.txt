@@ -26,4 +26,5 @@ musculus_add_test(test_cell_verification
 musculus_add_test(test_cell_command
   SOURCES cell_command_test.cc
   LIBS musculus::io
-  LABELS unit quick)
+  LABELS unit quick
+  PROGRAM)

@@ -7,7 +7,8 @@ musculus_add_test(test_coupling
 musculus_add_test(test_coupled_run
   SOURCES coupled_run_test.cc
   LIBS musculus::coupling nlohmann_json::nlohmann_json
-  LABELS verification long)
+  LABELS verification long
+  PROGRAM)
 musculus_add_test(test_representative_vs_every_fibre
   SOURCES representative_vs_every_fibre_test.cc
   LIBS musculus::coupling

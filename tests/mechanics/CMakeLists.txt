@@ -6,7 +6,8 @@ musculus_add_test(test_mechanics
 musculus_add_test(test_mechanics_command
   SOURCES command_test.cc
   LIBS musculus::mechanics
-  LABELS regression quick)
+  LABELS regression quick
+  PROGRAM)
 musculus_add_test(test_mechanics_convergence
   SOURCES main.cc convergence_test.cc
   LIBS musculus::mechanics

@@ -11,4 +11,5 @@ musculus_add_test(test_recruitment_statistics
 musculus_add_test(test_firings_command
   SOURCES firings_command_test.cc
   LIBS musculus::recruitment
-  LABELS unit quick)
+  LABELS unit quick
+  PROGRAM)
