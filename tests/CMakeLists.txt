@@ -10,18 +10,25 @@ target_compile_definitions(musculus_test_support INTERFACE
   MUSCULUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   MUSCULUS_PROGRAM="$<TARGET_FILE:musculus>")
 
-# musculus_add_test(<name> SOURCES ... LIBS ... LABELS ... [SIMD] [PROGRAM]): a GoogleTest executable whose
-# tests ctest discovers one by one, all with the given labels. PROGRAM: the tests run the musculus program,
-# so it is built first (only those tests wait for it).
+# musculus_add_test(<name> SOURCES ... LIBS ... LABELS ... [SIMD] [PROGRAM] [MPI]): a GoogleTest executable
+# whose tests ctest discovers one by one, all with the given labels. PROGRAM: the tests run the musculus
+# program, so it is built first (only those tests wait for it). MPI: main() initializes MPI and PETSc
+# (tests/mpi_main.cc) for tests that call the mechanics solver in-process.
 function(musculus_add_test name)
-  cmake_parse_arguments(ARG "SIMD;PROGRAM" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  cmake_parse_arguments(ARG "SIMD;PROGRAM;MPI" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(ARG_MPI)
+    add_executable(${name} ${ARG_SOURCES} ${CMAKE_CURRENT_FUNCTION_LIST_DIR}/mpi_main.cc)
+    set(test_main GTest::gtest)
+  else()
+    add_executable(${name} ${ARG_SOURCES})
+    set(test_main GTest::gtest GTest::gtest_main)
+  endif()
   if(ARG_SIMD)
     musculus_setup_target(${name} SIMD)
   else()
     musculus_setup_target(${name})
   endif()
-  target_link_libraries(${name} ${ARG_LIBS} musculus_test_support GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} ${ARG_LIBS} musculus_test_support ${test_main})
   if(ARG_PROGRAM)
     add_dependencies(${name} musculus)
   endif()

@@ -12,4 +12,10 @@ musculus_add_test(test_coupled_run
 musculus_add_test(test_representative_vs_every_fibre
   SOURCES representative_vs_every_fibre_test.cc
   LIBS musculus::coupling
-  LABELS verification long SIMD)
+  LABELS verification long
+  SIMD MPI)
+musculus_add_test(test_coupled_run_ta_mesh
+  SOURCES ta_mesh_run_test.cc
+  LIBS musculus::io nlohmann_json::nlohmann_json
+  LABELS verification long
+  PROGRAM)

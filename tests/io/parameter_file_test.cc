@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace
 {
@@ -67,4 +68,28 @@ TEST(ParameterFile, BadOverridesAreRejected)
             std::string::npos);
   EXPECT_NE(error_of("", {"General/Nonsense=1"}).find("Nonsense"), std::string::npos);
   EXPECT_NE(error_of("", {"General/Random seed=x"}).find("Random seed"), std::string::npos);
+}
+
+// scenarios/default.prm is what `musculus print-parameters` prints (STYLE.md): every entry at its
+// default with its documentation. When a default or a doc string changes, regenerate it with
+//   build/musculus print-parameters > scenarios/default.prm
+TEST(ParameterFile, CommittedDefaultFileIsCurrent)
+{
+  dealii::ParameterHandler prm;
+  musculus::AllParameters::declare_parameters(prm);
+  musculus::io::read_parameters(prm, "", {});
+  const std::string printed = musculus::io::documented_parameters(prm);
+  const std::string path    = std::string(MUSCULUS_SOURCE_DIR) + "/scenarios/default.prm";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << path << " is missing";
+  const std::string committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(committed, printed) << path
+                                << " differs from print-parameters: regenerate it with "
+                                   "build/musculus print-parameters > scenarios/default.prm";
+
+  // Reading the committed file back gives the defaults again (the printed file is valid input).
+  dealii::ParameterHandler again;
+  musculus::AllParameters::declare_parameters(again);
+  musculus::io::read_parameters(again, path, {});
+  EXPECT_EQ(musculus::io::documented_parameters(again), printed);
 }

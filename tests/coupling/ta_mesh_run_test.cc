@@ -1,0 +1,46 @@
+/**
+ * The default run (scenarios/ta-mesh.prm: 30 MUs, d = 2 mm, step drive, 500 ms) on the real
+ * Visible Human tibialis anterior mesh of ../shared/data/tibialis_anterior/ completes (SPEC.md
+ * section 10, issue 7). Long: minutes of fibre work.
+ */
+#include "approx.h"
+#include "coupling/coupled_run_support.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <fstream>
+
+namespace
+{
+  using namespace musculus::testing;
+  using namespace musculus::coupling_test;
+
+  TEST(CoupledRun, DefaultRunOnTheRealTaMeshCompletes)
+  {
+    const std::string dir = scratch_dir("ta-mesh");
+    std::string out;
+    // The scenario names the mesh relative to the project root.
+    ASSERT_EQ(run_command("cd " + source_file("") + " && " + program() +
+                            " run scenarios/ta-mesh.prm -q --no-plot -o " + dir,
+                          &out),
+              0)
+      << out;
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+    EXPECT_TRUE(s["completed"].get<bool>());
+    const ForceTable f = read_force(dir + "/force.csv");
+    ASSERT_EQ(f.t.size(), 501u) << "one force row per 1 ms step plus t = 0";
+    double peak = 0;
+    for (std::size_t k = 0; k < f.t.size(); ++k)
+      {
+        for (const double x : f.columns[k])
+          ASSERT_TRUE(std::isfinite(x)) << "NaN/inf in force.csv row " << k;
+        peak = std::max(peak, f.above_rest[k]);
+      }
+    EXPECT_GT(peak, 0.0) << "the force must rise after recruitment";
+    // At full drive (400-500 ms) every MU fires: the force stays well above its value at the
+    // first step (100-200 ms).
+    EXPECT_GT(f.above_rest.back(), f.above_rest[200]) << "force does not grow with the drive";
+  }
+} // namespace
