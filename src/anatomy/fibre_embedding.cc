@@ -109,13 +109,15 @@ namespace musculus::anatomy
       return t;
     }
 
-    /// A seed: the chain, the first element's start-face coordinates and the seed's position.
+    /// A seed: the chain, the first element's start-face coordinates, the seed's position, the
+    /// fibre direction there and the inward unit normal of the start face (into the chain).
     struct Seed
     {
       unsigned int chain;
       double a, b;
       dealii::Point<3> x;
       dealii::Tensor<1, 3> direction;
+      dealii::Tensor<1, 3> inward;
     };
   } // namespace
 
@@ -281,7 +283,11 @@ namespace musculus::anatomy
               b                        = std::min(1.0, std::max(0.0, b));
               const dealii::Point<3> x = map_to_physical(element, face_to_cell(face, a, b));
               const auto direction     = fibre_direction(element, face_to_cell(face, a, b));
-              // Drop a seed that doubles one already placed (on a neighbouring start face).
+              const auto inward        = -face_normal(element, face, a, b);
+              // Drop a seed that doubles one already placed on a neighbouring start face of the
+              // same side. Two start faces back to back (the two compartments of a bipennate
+              // muscle, which both start on the aponeurosis) give seeds at the same place whose
+              // fibres run into opposite sides: both are kept.
               const auto home = cell_of(x);
               bool duplicate  = false;
               for (long long dx = -1; dx <= 1 && !duplicate; ++dx)
@@ -293,7 +299,8 @@ namespace musculus::anatomy
                         continue;
                       for (const unsigned int other : it->second)
                         {
-                          if (seeds[other].chain == c)
+                          if (seeds[other].chain == c || seeds[other].direction * inward <= 0 ||
+                              direction * seeds[other].inward <= 0)
                             continue;
                           const dealii::Tensor<1, 3> delta = x - seeds[other].x;
                           const double along               = delta * direction;
@@ -308,7 +315,7 @@ namespace musculus::anatomy
               if (duplicate)
                 continue;
               grid[home].push_back(seeds.size());
-              seeds.push_back(Seed{c, a, b, x, direction});
+              seeds.push_back(Seed{c, a, b, x, direction, inward});
             }
       }
     if (seeds.empty())

@@ -39,12 +39,14 @@ namespace musculus::anatomy
    * lattice of pitch d, in the plane normal to the fibre direction at the centre of the chain's
    * start face (one fixed global orientation of the lattice axes), that fall inside that face's
    * projection onto the plane; a seed within d/2 (perpendicular distance) of a seed already placed
-   * on another start face is dropped, so fibres from neighbouring faces do not double up along
-   * shared edges. Each fibre follows its xi_a coordinate line (the other two local coordinates
-   * fixed, carried across faces exactly by FaceNeighbour) to the end of the chain; its grid points
-   * are round(L/h) equal arc-length intervals (spacing within h/(2n) of h), computed by Newton's
-   * method on the arc length of the tri-quadratic curve. Midpoint at half the arc length;
-   * compartment of the element holding the midpoint.
+   * on another start face whose fibres run into the same side is dropped, so fibres from
+   * neighbouring faces do not double up along shared edges (start faces back to back, as the two
+   * compartments of a bipennate muscle on their common aponeurosis, keep both seeds). Each fibre
+   * follows its xi_a coordinate line (the other two local coordinates fixed, carried across faces
+   * exactly by FaceNeighbour) to the end of the chain; its grid points are round(L/h) equal
+   * arc-length intervals (spacing within h/(2n) of h), computed by Newton's method on the arc
+   * length of the tri-quadratic curve. Midpoint at half the arc length; compartment of the element
+   * holding the midpoint.
    *
    * InputError if not a single fibre fits (d larger than the muscle's cross-section).
    */

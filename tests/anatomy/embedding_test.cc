@@ -1,6 +1,7 @@
 // Fibre embedding (SPEC.md section 2) on the Visible Human TA mesh at d = 2 and 1 mm and on the
 // built-in template at d = 2, 1, 0.5 mm. (The TA at d = 0.5 mm is in embedding_long_test.cc.)
 #include "anatomy/fibre_embedding.h"
+#include "anatomy/motor_units.h"
 #include "anatomy_test_support.h"
 #include "embedding_checks.h"
 
@@ -82,10 +83,12 @@ TEST(Embedding, TaMeshAtTwoAndOneMillimetre)
 
 // The count follows from the geometry: sum over chain start faces of the area projected onto the
 // plane normal to the fibres, divided by d^2 (one lattice point per d^2). Fails if seeding is not
-// per physical area (e.g. per xi area) or drops or doubles seeds.
+// per physical area (e.g. per xi area) or drops or doubles seeds (on the template: the start
+// faces of both compartments lie back to back on the aponeurosis).
 TEST(Embedding, CountMatchesProjectedArea)
 {
-  for (const MuscleMesh *mesh : {&ta()})
+  const MuscleMesh ta_template = build_ta_template(TemplateParameters());
+  for (const MuscleMesh *mesh : {&ta(), &ta_template})
     {
       double projected = 0;
       for (const auto &chain : fibre_chains(*mesh, 45))
@@ -172,4 +175,93 @@ TEST(Embedding, TemplateAtThreeDiameters)
     }
   EXPECT_TRUE(approx(double(counts[1]) / counts[0], 4, 0, 0.12));
   EXPECT_TRUE(approx(double(counts[2]) / counts[1], 4, 0, 0.06));
+}
+
+// The template's two compartments both start on the aponeurosis (y = 0), back to back. Fails if
+// either gets no fibres (a seed of one compartment taken for a duplicate of the other's, so that
+// the deep compartment had none and slow territories fell back to uniform), if the mirror-image
+// compartments get clearly different counts, or if slow MUs are not weighted towards the deep
+// compartment (SPEC.md section 3: W^s is the centroid of the deep compartment's midpoints, W^f of
+// the superficial one's).
+TEST(Embedding, TemplateBothCompartmentsAndSlowUnitsDeep)
+{
+  const MuscleMesh m = build_ta_template(TemplateParameters());
+  ASSERT_EQ(m.compartment_names, (std::vector<std::string>{"superficial", "deep"}));
+  for (const double d : {2.0, 1.0})
+    {
+      const FibreSet set = embed(m, d, 1.0);
+      unsigned int n[2]  = {0, 0};
+      for (const Fibre &f : set.fibres)
+        {
+          ASSERT_LT(f.compartment, 2u);
+          ++n[f.compartment];
+          // Superficial y > 0, deep y < 0 (geometry.h).
+          EXPECT_GT(f.compartment == 0 ? f.midpoint[1] : -f.midpoint[1], 0.0);
+        }
+      std::printf("template: d = %.1f mm: %u superficial, %u deep fibres\n", d, n[0], n[1]);
+      EXPECT_GT(n[1], 0u);
+      EXPECT_TRUE(approx(n[1], n[0], 0, 0.05));
+      const auto s = check_fibres(m, set);
+      EXPECT_GT(s.min_separation, 0.2 * d);
+    }
+
+  // Slow MUs weighted towards the deep compartment: W^s is the deep compartment's centroid and
+  // slow territory centres lie at normally distributed distances from it (Eqs. 3-5), never
+  // uniform. With omega = 0.05 the centres gather within a few mm of W^s, i.e. in the deep
+  // compartment (and fast ones in the superficial). With the default omega = 1 the spread (sigma =
+  // 2/3 of the range of distances to W^s, about 80 mm, set by the 250 mm long axis) dwarfs the 2 x
+  // 12 mm thickness, and territories (R up to about 18 mm at d = 2 mm) span both compartments, so
+  // the deep excess of slow fibres is small; the numbers are printed, not required.
+  const FibreSet set = embed(m, 2.0, 1.0);
+  const CompartmentRoles roles{1u, 0u};
+  for (const double omega : {1.0, 0.05})
+    {
+      MotorUnitParameters p;
+      p.omega            = omega;
+      const auto centres = weighting_centres(set, p, roles);
+      ASSERT_TRUE(centres.slow && centres.fast);
+      EXPECT_LT((*centres.slow)[1], 0.0);
+      EXPECT_GT((*centres.fast)[1], 0.0);
+      const unsigned int n_seeds = 40;
+      double sum = 0, sum2 = 0, slow_centres_deep = 0, fast_centres_deep = 0, n_slow = 0,
+             n_fast = 0;
+      for (std::uint64_t seed = 1; seed <= n_seeds; ++seed)
+        {
+          const auto pool = build_motor_unit_pool(set, p, roles, seed);
+          ASSERT_TRUE(pool.centres.slow && pool.centres.fast);
+          double slow[2] = {0, 0}, all[2] = {0, 0};
+          for (unsigned int k = 0; k < set.fibres.size(); ++k)
+            {
+              const unsigned int c = set.fibres[k].compartment;
+              all[c] += 1;
+              slow[c] += pool.motor_units[pool.motor_unit_of_fibre[k]].type == FibreType::slow;
+            }
+          const double difference = slow[1] / all[1] - slow[0] / all[0];
+          sum += difference;
+          sum2 += difference * difference;
+          for (const auto &mu : pool.motor_units)
+            {
+              EXPECT_GE(mu.target_distance, 0.0) << "a territory centre drawn uniformly";
+              const bool deep = set.fibres[mu.centre_fibre].compartment == 1;
+              (mu.type == FibreType::slow ? n_slow : n_fast) += 1;
+              (mu.type == FibreType::slow ? slow_centres_deep : fast_centres_deep) += deep;
+            }
+        }
+      const double mean = sum / n_seeds;
+      const double se   = std::sqrt((sum2 / n_seeds - mean * mean) / (n_seeds - 1));
+      std::printf("template, omega = %.2f: slow fibre fraction deep minus superficial %.3f +- %.3f "
+                  "(SE, %u seeds); territory centres in the deep compartment: slow %.3f, fast "
+                  "%.3f\n",
+                  omega,
+                  mean,
+                  se,
+                  n_seeds,
+                  slow_centres_deep / n_slow,
+                  fast_centres_deep / n_fast);
+      if (omega < 0.1)
+        {
+          EXPECT_EQ(slow_centres_deep, n_slow);
+          EXPECT_EQ(fast_centres_deep, 0.0);
+        }
+    }
 }
