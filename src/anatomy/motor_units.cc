@@ -1,5 +1,7 @@
 #include "anatomy/motor_units.h"
 
+#include "anatomy/random_seed.h"
+
 #include "io/csv.h"
 #include "io/input_error.h"
 
@@ -315,7 +317,7 @@ namespace musculus::anatomy
                                       const CompartmentRoles &roles,
                                       const std::uint64_t seed)
   {
-    RandomGenerator rng(seed);
+    RandomGenerator rng(derived_seed(seed, RandomPurpose::motor_unit_pool, 0));
     return build_motor_unit_pool(fibres, parameters, roles, rng);
   }
 

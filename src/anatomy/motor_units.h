@@ -16,10 +16,10 @@
  * MUs are slow, where each MU's territory lies and which fibres it owns. Everything here works on a
  * FibreSet alone (fibre midpoints and compartments), so it can be tested without a mesh.
  *
- * Randomness: every choice is drawn from one std::mt19937_64, whose sequence the C++ standard
- * fixes, through the transforms below (not std::normal_distribution or
- * std::uniform_int_distribution, whose outputs differ between standard libraries), so a seed gives
- * the same pool on every platform.
+ * Randomness: every choice is drawn from one std::mt19937_64 (seeded from "General/Random seed"
+ * through derived_seed(), its own stream), whose sequence the C++ standard fixes, through the
+ * transforms below (not std::normal_distribution or std::uniform_int_distribution, whose outputs
+ * differ between standard libraries), so a seed gives the same pool on every platform.
  */
 namespace musculus::anatomy
 {
@@ -154,7 +154,11 @@ namespace musculus::anatomy
                                       const CompartmentRoles &roles,
                                       RandomGenerator &rng);
 
-  /// As above with a generator seeded by @p seed ("General/Random seed").
+  /**
+   * As above with a generator seeded by derived_seed(@p seed, RandomPurpose::motor_unit_pool, 0)
+   * (anatomy/random_seed.h), @p seed being "General/Random seed": the pool's own stream, apart from
+   * the firing variability's.
+   */
   MotorUnitPool build_motor_unit_pool(const FibreSet &fibres,
                                       const MotorUnitParameters &parameters,
                                       const CompartmentRoles &roles,

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "anatomy/random_seed.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -9,13 +11,15 @@ namespace musculus::recruitment
   /**
    * One motor unit's own stream of random numbers (SPEC.md section 3: one seed fixes every random
    * choice). It is SplitMix64 (Steele, Lea & Flood 2014; passes BigCrush), whose k-th output is a
-   * hash of \f$s_0 + k\gamma\f$: the whole state is the starting point \f$s_0\f$ (derived from the
-   * seed and the MU index) and the number of draws made, so a checkpoint stores one count, exactly,
-   * in a double.
+   * hash of \f$s_0 + k\gamma\f$: the whole state is the starting point \f$s_0\f$ and the number
+   * of draws made, so a checkpoint stores one count, exactly, in a double. The starting point of MU
+   * i is derived_seed(seed, RandomPurpose::firing_variability, i) (anatomy/random_seed.h), a
+   * stream of its own, apart from the motor-unit pool's.
    *
    * Every MU having its own stream means that what one MU draws never shifts another's numbers:
    * adding MUs, running them in any order or on any number of threads or processes, or extending
-   * the drive late in a run leaves every other firing unchanged.
+   * the drive late in a run leaves every other firing unchanged; and rebuilding the motor-unit pool
+   * differently (another fibre count or phi) leaves all firings unchanged.
    *
    * Normal deviates come from the Box–Muller transform written here, not std::normal_distribution,
    * whose algorithm differs between standard libraries; only std::log, std::sqrt and std::cos of
@@ -24,9 +28,9 @@ namespace musculus::recruitment
   class RandomStream
   {
   public:
-    /// The stream of MU @p index (0-based) under @p seed.
+    /// The firing-variability stream of MU @p index (0-based) under "General/Random seed" @p seed.
     RandomStream(const std::uint64_t seed, const std::uint64_t index)
-        : start(mix(mix(seed + gamma) ^ mix(index + 0x5851f42d4c957f2dULL)))
+        : start(derived_seed(seed, RandomPurpose::firing_variability, index))
     {
     }
 
@@ -34,7 +38,7 @@ namespace musculus::recruitment
     std::uint64_t next_bits()
     {
       ++n_draws;
-      return mix(start + n_draws * gamma);
+      return splitmix64_mix(start + n_draws * gamma);
     }
 
     /// Uniform in (0, 1], 53 random bits.
@@ -65,14 +69,6 @@ namespace musculus::recruitment
 
   private:
     static constexpr std::uint64_t gamma = 0x9e3779b97f4a7c15ULL;
-
-    /// SplitMix64's output function (a bijective 64-bit mixer).
-    static std::uint64_t mix(std::uint64_t z)
-    {
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      return z ^ (z >> 31);
-    }
 
     std::uint64_t start;
     std::uint64_t n_draws = 0;

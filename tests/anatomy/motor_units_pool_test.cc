@@ -1,6 +1,7 @@
 // Unit tests of the motor-unit pool structure (SPEC.md section 3, Eqs. 1-7) on fibre sets built
 // here, without a mesh: only midpoints and compartments matter to the pool.
 #include "anatomy/motor_units.h"
+#include "anatomy/random_seed.h"
 #include "io/input_error.h"
 
 #include <approx.h>
@@ -280,6 +281,40 @@ TEST(MotorUnitPool, GeneratorSequenceIsFixed)
     EXPECT_TRUE(approx(h, 10000, 400));
   EXPECT_TRUE(approx(s1 / 70000, 0.0, 0.02));
   EXPECT_TRUE(approx(s2 / 70000, 1.0, 0.03));
+}
+
+// If this fails, the derivation of the random streams from "General/Random seed"
+// (anatomy/random_seed.h) has changed, which changes every pool and every firing time of every
+// run: the values were computed independently from the documented formula (Python, integers mod
+// 2^64).
+TEST(RandomSeed, DerivedSeedsFollowTheDocumentedHash)
+{
+  EXPECT_EQ(derived_seed(1, RandomPurpose::motor_unit_pool, 0), 12793040940332582595ull);
+  EXPECT_EQ(derived_seed(1, RandomPurpose::firing_variability, 0), 11446999876264359965ull);
+  EXPECT_EQ(derived_seed(1, RandomPurpose::firing_variability, 29), 14144812975553742762ull);
+  EXPECT_EQ(derived_seed(12345, RandomPurpose::firing_variability, 7), 10458894500226642863ull);
+  // Distinct keys, distinct seeds (seeds 0..99, both purposes, indices 0..99).
+  std::set<std::uint64_t> seeds;
+  for (std::uint64_t s = 0; s < 100; ++s)
+    for (const auto purpose : {RandomPurpose::motor_unit_pool, RandomPurpose::firing_variability})
+      for (std::uint64_t i = 0; i < 100; ++i)
+        seeds.insert(derived_seed(s, purpose, i));
+  EXPECT_EQ(seeds.size(), 20000u);
+}
+
+// If this fails, the pool does not draw from its own stream derived_seed(seed, motor_unit_pool, 0)
+// (it would share numbers with the firing variability, or use the raw seed).
+TEST(MotorUnitPool, DrawsFromItsOwnDerivedStream)
+{
+  const auto fibres = lattice(30, 20);
+  MotorUnitParameters p;
+  const auto by_seed = build_motor_unit_pool(fibres, p, two_compartments, 42);
+  RandomGenerator own(derived_seed(42, RandomPurpose::motor_unit_pool, 0));
+  const auto by_stream = build_motor_unit_pool(fibres, p, two_compartments, own);
+  EXPECT_EQ(by_seed.motor_unit_of_fibre, by_stream.motor_unit_of_fibre);
+  RandomGenerator raw(42);
+  const auto by_raw_seed = build_motor_unit_pool(fibres, p, two_compartments, raw);
+  EXPECT_NE(by_seed.motor_unit_of_fibre, by_raw_seed.motor_unit_of_fibre);
 }
 
 // If this fails, weighting centres are not the compartment centroids by default, user points are

@@ -5,8 +5,10 @@
 #include "io/input_error.h"
 #include "recruitment/firing_times.h"
 #include "recruitment/fuglevand.h"
+#include "recruitment/random_stream.h"
 
 #include <memory>
+#include <set>
 
 using namespace musculus;
 using namespace musculus::recruitment;
@@ -57,6 +59,36 @@ TEST(Reproducibility, SameSeedSameFirings)
       EXPECT_NE(a, c);
       EXPECT_GT(n_firings(a), 100u);
     }
+}
+
+// If this fails, the firing variability of an MU does not come from its own stream
+// derived_seed(seed, firing_variability, index) (anatomy/random_seed.h): it would share numbers
+// with the motor-unit pool (derived_seed(seed, motor_unit_pool, 0)) or with another MU. The first
+// two draws were computed independently from the documented formulas (Python, integers mod 2^64).
+TEST(Reproducibility, EachMotorUnitDrawsFromItsOwnDerivedStream)
+{
+  RandomStream mu1(1, 0);
+  EXPECT_EQ(mu1.next_bits(), 13653837668270716557ull);
+  EXPECT_EQ(mu1.next_bits(), 1156532339620376753ull);
+  // SplitMix64 from the derived seed: output k is mix(start + k gamma).
+  const std::uint64_t start = derived_seed(7, RandomPurpose::firing_variability, 3);
+  RandomStream mu4(7, 3);
+  for (std::uint64_t k = 1; k <= 5; ++k)
+    EXPECT_EQ(mu4.next_bits(), splitmix64_mix(start + k * 0x9e3779b97f4a7c15ULL));
+  // No stream starts where the pool's does, and no two MU streams share a value in their first
+  // 1000 draws.
+  std::set<std::uint64_t> values;
+  std::size_t n_drawn = 0;
+  for (std::uint64_t i = 0; i < 30; ++i)
+    {
+      RandomStream s(1, i);
+      for (unsigned int k = 0; k < 1000; ++k, ++n_drawn)
+        values.insert(s.next_bits());
+    }
+  EXPECT_EQ(values.size(), n_drawn);
+  const std::uint64_t pool = derived_seed(1, RandomPurpose::motor_unit_pool, 0);
+  for (std::uint64_t i = 0; i < 30; ++i)
+    EXPECT_NE(derived_seed(1, RandomPurpose::firing_variability, i), pool);
 }
 
 // If this fails, the firings depend on the number of threads (the MUs are computed in parallel with
