@@ -1,5 +1,5 @@
 musculus_add_test(test_mechanics
-  SOURCES main.cc material_test.cc solver_test.cc
+  SOURCES main.cc material_test.cc material_ad_test.cc solver_test.cc
   LIBS musculus::mechanics
   LABELS verification quick)
 # No MPI in this test program (gtest_main): an MPI singleton's environment would break the nested mpirun.
