@@ -1,7 +1,9 @@
 /**
  * `musculus mechanics`: the muscle under a prescribed uniform activation alpha (constant or a table
  * alpha(t)), isometric or with a prescribed displacement of the second attachment (SPEC.md section
- * 7): force.csv, a ParaView time series, and optionally a force-length study (CSV + PNG).
+ * 7): force.csv (t_ms, force_N, force_above_rest_N = force_N minus the force at alpha = 0 under
+ * the same boundary conditions, then the second attachment, magnitudes, vectors, alpha, Newton
+ * iterations), a ParaView time series, and optionally a force-length study (CSV + PNG).
  */
 #include "anatomy/geometry.h"
 #include "app/commands.h"
@@ -127,11 +129,21 @@ namespace musculus::app
                   << " mm, attachment areas " << solver.attachment_area(0) << ", "
                   << solver.attachment_area(1) << " mm^2" << std::endl;
 
+      // The resting force (SPEC.md section 8: results are reported as force and force above rest):
+      // the force with alpha = 0 under the same boundary conditions, i.e. the passive force of the
+      // prescribed displacement (zero when isometric). It also starts the time loop from rest.
+      solver.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
+      solver.solve();
+      const double rest_force = solver.attachment_forces()[0].along_line;
+      if (root)
+        std::cout << "  resting force (alpha = 0): " << rest_force << " N" << std::endl;
+
       std::unique_ptr<io::CsvWriter> csv;
       if (root)
         csv = std::make_unique<io::CsvWriter>(dir + "/force.csv",
                                               std::vector<std::string>{"t_ms",
                                                                        "force_N",
+                                                                       "force_above_rest_N",
                                                                        "force_2_N",
                                                                        "magnitude_N",
                                                                        "magnitude_2_N",
@@ -156,6 +168,7 @@ namespace musculus::app
           if (root)
             csv->write_row({t,
                             f[0].along_line,
+                            f[0].along_line - rest_force,
                             f[1].along_line,
                             f[0].magnitude,
                             f[1].magnitude,

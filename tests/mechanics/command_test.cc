@@ -38,14 +38,51 @@ TEST(MechanicsCommand, WritesForceAndParaViewSeries)
   const auto table = musculus::io::read_csv(dir + "/force.csv", {"t_ms", "force_N", "force_2_N"});
   EXPECT_EQ(table.columns[0], "t_ms");
   EXPECT_EQ(table.columns[1], "force_N");
+  EXPECT_EQ(table.columns[2], "force_above_rest_N");
   ASSERT_EQ(table.rows.size(), 3u);
   for (const auto &row : table.rows)
     {
       EXPECT_TRUE(approx(row[1], 3.0, 0, 1e-8));
+      EXPECT_TRUE(approx(row[table.column("force_2_N")], 3.0, 0, 1e-8));
+      // Isometric at rest the force is zero, so all of it is above rest.
       EXPECT_TRUE(approx(row[2], 3.0, 0, 1e-8));
     }
   EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics.pvd"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics_0002.pvtu"));
+}
+
+// If this fails, force_above_rest_N is not the force minus the resting (alpha = 0) force under the
+// same boundary conditions (SPEC.md section 8): here the passive force of a 5 % stretch.
+TEST(MechanicsCommand, ForceAboveRestSubtractsThePassiveForce)
+{
+  const std::string dir   = output_dir("rest");
+  const std::string table = dir + "_alpha.csv";
+  {
+    std::ofstream f(table);
+    f << "t_ms,alpha\n0,0\n1,1\n";
+  }
+  std::string out;
+  ASSERT_EQ(run_command(program() + " mechanics" + block + " -p 'Mechanics/Block elements=2,1,1'" +
+                          " -p 'Mechanics/Prescribed displacement=2'" +
+                          " -p 'Mechanics/Activation table=" + table +
+                          "' -p 'Mechanics/End time=1' --output-dir " + dir,
+                        &out),
+            0)
+    << out;
+  const auto rows = musculus::io::read_csv(dir + "/force.csv", {"force_N", "force_above_rest_N"});
+  ASSERT_EQ(rows.rows.size(), 2u);
+  const std::size_t force = rows.column("force_N"), above = rows.column("force_above_rest_N");
+  const double passive = rows.rows[0][force];
+  std::printf(
+    "passive force at 5 %% stretch %.6g N; active at alpha = 1: %.6g N, above rest %.6g N\n",
+    passive,
+    rows.rows[1][force],
+    rows.rows[1][above]);
+  EXPECT_GT(passive, 0.05); // matrix and f_passive(1.05) over 100 mm^2: 0.11 N
+  EXPECT_TRUE(approx(rows.rows[0][above], 0.0, 1e-9 * passive));
+  // force.csv holds 10 significant digits.
+  EXPECT_TRUE(approx(rows.rows[1][above], rows.rows[1][force] - passive, 0, 1e-8));
+  EXPECT_GT(rows.rows[1][above], 1.0);
 }
 
 // If this fails, the distributed solve (mesh partition, ghost values, MUMPS, reaction sums over
