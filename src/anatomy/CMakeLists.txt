@@ -3,6 +3,7 @@ add_library(musculus_anatomy STATIC
   anatomy_output.cc
   exgrid_reader.cc
   fibre_embedding.cc
+  given_motor_units.cc
   geometry.cc
   mesh_readers.cc
   muscle_mesh.cc

@@ -192,6 +192,15 @@ namespace musculus::anatomy
       "resolves against the current working directory (run scenarios from the project "
       "root). SPEC.md section 1.");
     prm.declare_entry(
+      "Fibre file",
+      "",
+      dealii::Patterns::Anything(),
+      "A given fibre set in the EntireTA.exgrid format (points with MU, type, fibre and element "
+      "numbers of the Mesh file); empty: fibres are embedded (Fibre diameter, Grid spacing) and "
+      "grouped into MUs by the pool of SPEC.md section 3. If given, the file's fibres, MUs and "
+      "types are used and Motor units/Number of motor units is ignored. A relative path "
+      "resolves as Mesh file does. SPEC.md section 2.");
+    prm.declare_entry(
       "Muscle elements",
       "",
       dealii::Patterns::Anything(),
@@ -257,7 +266,8 @@ namespace musculus::anatomy
   void AnatomyParameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Anatomy");
-    mesh_file = trim(prm.get("Mesh file"));
+    mesh_file  = trim(prm.get("Mesh file"));
+    fibre_file = trim(prm.get("Fibre file"));
 
     muscle_elements = parse_element_list(prm.get("Muscle elements"), "Muscle elements");
     all_muscle      = muscle_elements.empty();

@@ -58,6 +58,8 @@ namespace musculus::anatomy
   {
     /// Mesh file (.ipnode/.ipelem or .msh); empty: the built-in template.
     std::string mesh_file;
+    /// A given fibre set (.exgrid) with its MUs and types; empty: embedding and MU pool.
+    std::string fibre_file;
     /// Element numbers of the muscle (with fibres); empty list: every element. Others are passive.
     std::vector<unsigned int> muscle_elements;
     bool all_muscle = true;

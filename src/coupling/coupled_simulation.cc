@@ -1,7 +1,9 @@
 #include "coupling/coupled_simulation.h"
 
+#include "anatomy/exgrid_reader.h"
 #include "anatomy/fibre_embedding.h"
 #include "anatomy/geometry.h"
+#include "anatomy/given_motor_units.h"
 #include "coupling/smoothness.h"
 #include "fiber/fibre_type.h"
 #include "io/atomic_file.h"
@@ -219,39 +221,54 @@ namespace musculus::coupling
     // Geometry (SPEC.md section 1).
     muscle                      = anatomy::build_muscle_mesh(p.anatomy, p.anatomy.mesh_file);
     timers->setup["geometry_s"] = seconds_since(start);
-    {
-      // A fibre diameter beyond the muscle's smallest extent leaves (almost) nothing to embed.
-      dealii::Point<3> lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
-      for (const auto &e : muscle.elements)
-        for (const auto &x : e.nodes)
-          for (unsigned int d = 0; d < 3; ++d)
-            lo[d] = std::min(lo[d], x[d]), hi[d] = std::max(hi[d], x[d]);
-      const double extent = std::min({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
-      if (p.anatomy.fibre_diameter > extent)
-        throw InputError("Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
-                         " mm is larger than the muscle (its smallest extent is " + format(extent) +
-                         " mm): no fibres can be embedded");
-    }
+    if (p.anatomy.fibre_file.empty())
+      {
+        // A fibre diameter beyond the muscle's smallest extent leaves (almost) nothing to embed.
+        dealii::Point<3> lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
+        for (const auto &e : muscle.elements)
+          for (const auto &x : e.nodes)
+            for (unsigned int d = 0; d < 3; ++d)
+              lo[d] = std::min(lo[d], x[d]), hi[d] = std::max(hi[d], x[d]);
+        const double extent = std::min({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+        if (p.anatomy.fibre_diameter > extent)
+          throw InputError("Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
+                           " mm is larger than the muscle (its smallest extent is " +
+                           format(extent) + " mm): no fibres can be embedded");
+      }
 
-    // Fibres (SPEC.md section 2) and the MU pool (section 3).
-    start                     = Clock::now();
-    fibres                    = anatomy::embed_fibres(muscle, anatomy::EmbeddingOptions(p.anatomy));
-    timers->setup["fibres_s"] = seconds_since(start);
-    if (fibres.fibres.empty())
-      throw InputError("no fibre could be embedded with Anatomy/Fibre diameter = " +
-                       format(p.anatomy.fibre_diameter) + " mm in " + muscle.source);
-    if (p.motor_units.n_motor_units > fibres.fibres.size())
-      throw InputError(
-        "Motor units/Number of motor units = " + std::to_string(p.motor_units.n_motor_units) +
-        " is more than the " + std::to_string(fibres.fibres.size()) +
-        " fibres embedded at Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
-        " mm: every MU needs at least one fibre");
-    start   = Clock::now();
-    mu_pool = anatomy::build_motor_unit_pool(fibres,
-                                             p.motor_units,
-                                             compartment_roles(muscle),
-                                             p.random_seed);
-    anatomy::assign_motor_units(mu_pool, fibres);
+    // Fibres (SPEC.md section 2) and the MU pool (section 3): embedded and drawn, or given.
+    start = Clock::now();
+    if (!p.anatomy.fibre_file.empty())
+      {
+        fibres                    = anatomy::read_exgrid(p.anatomy.fibre_file, muscle);
+        timers->setup["fibres_s"] = seconds_since(start);
+        start                     = Clock::now();
+        mu_pool = anatomy::motor_unit_pool_of_given_fibres(fibres, p.anatomy.fibre_file);
+        if (log)
+          *log << "fibres, MUs and types from " << p.anatomy.fibre_file << " ("
+               << mu_pool.motor_units.size()
+               << " MUs; Motor units/Number of motor units is not used)\n";
+      }
+    else
+      {
+        fibres = anatomy::embed_fibres(muscle, anatomy::EmbeddingOptions(p.anatomy));
+        timers->setup["fibres_s"] = seconds_since(start);
+        if (fibres.fibres.empty())
+          throw InputError("no fibre could be embedded with Anatomy/Fibre diameter = " +
+                           format(p.anatomy.fibre_diameter) + " mm in " + muscle.source);
+        if (p.motor_units.n_motor_units > fibres.fibres.size())
+          throw InputError(
+            "Motor units/Number of motor units = " + std::to_string(p.motor_units.n_motor_units) +
+            " is more than the " + std::to_string(fibres.fibres.size()) +
+            " fibres embedded at Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
+            " mm: every MU needs at least one fibre");
+        start   = Clock::now();
+        mu_pool = anatomy::build_motor_unit_pool(fibres,
+                                                 p.motor_units,
+                                                 compartment_roles(muscle),
+                                                 p.random_seed);
+        anatomy::assign_motor_units(mu_pool, fibres);
+      }
     timers->setup["motor_units_s"] = seconds_since(start);
 
     // Recruitment (SPEC.md section 6).
@@ -268,8 +285,9 @@ namespace musculus::coupling
 
     if (log)
       *log << "musculus run: " << muscle.source << ", " << muscle.elements.size() << " elements, "
-           << fibres.fibres.size() << " fibres (d = " << fibres.diameter << " mm), " << m
-           << " MUs (" << mu_pool.n_slow << " slow)" << std::endl;
+           << fibres.fibres.size() << " fibres ("
+           << (p.anatomy.fibre_file.empty() ? "d = " + format(fibres.diameter) + " mm" : "given")
+           << "), " << m << " MUs (" << mu_pool.n_slow << " slow)" << std::endl;
 
     // Cell models and A_2^max per type (SPEC.md sections 4, 8).
     start                     = Clock::now();
@@ -705,6 +723,7 @@ namespace musculus::coupling
     j["parameters"]     = {
           {"random_seed", p.random_seed},
           {"fibre_diameter_mm", fibres.diameter},
+          {"fibre_file", p.anatomy.fibre_file},
           {"grid_spacing_mm", fibres.spacing},
           {"cable_points_per_mm", p.fibres.points_per_mm},
           {"n_motor_units", p.motor_units.n_motor_units},

@@ -14,7 +14,7 @@ musculus_add_test(test_motor_units_command
   PROGRAM)
 
 musculus_add_test(test_anatomy_exgrid
-  SOURCES exgrid_test.cc
+  SOURCES exgrid_test.cc given_motor_units_test.cc
   LIBS musculus::anatomy
   LABELS verification quick)
 

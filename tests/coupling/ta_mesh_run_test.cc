@@ -43,4 +43,26 @@ namespace
     // first step (100-200 ms).
     EXPECT_GT(f.above_rest.back(), f.above_rest[200]) << "force does not grow with the drive";
   }
+
+  // A given fibre set (Anatomy/Fibre file): the published EntireTA.exgrid on the same mesh, its 10
+  // MUs and types taken as they are; a short run with a fast staircase drive.
+  TEST(CoupledRun, GivenFibreSetIsUsedWithItsMotorUnits)
+  {
+    const std::string dir = scratch_dir("ta-fibres");
+    std::string out;
+    ASSERT_EQ(run_command("cd " + source_file("") + " && " + program() +
+                            " run scenarios/ta-published-fibres.prm -q --no-plot -o " + dir +
+                            " -p 'Recruitment/End time=20' -p 'Recruitment/Step times=2,5,10,15'",
+                          &out),
+              0)
+      << out;
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+    EXPECT_TRUE(s["completed"].get<bool>());
+    EXPECT_EQ(s["counts"]["n_fibres"].get<int>(), 768);
+    EXPECT_EQ(s["counts"]["n_motor_units"].get<int>(), 10);
+    EXPECT_EQ(s["counts"]["n_slow_motor_units"].get<int>(), 10);
+    const ForceTable f = read_force(dir + "/force.csv");
+    ASSERT_EQ(f.t.size(), 21u);
+    EXPECT_GT(f.above_rest.back(), 0.0) << "the force must rise after recruitment";
+  }
 } // namespace
