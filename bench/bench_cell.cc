@@ -70,7 +70,7 @@ static void BM_ShortenRhsBatchWithCoefficients(benchmark::State &state)
 {
   const auto model = make_cell_model("shorten-fast");
   const auto y0    = twitch_state(*model);
-  std::vector<Batch> y(y0.size()), dydt(y0.size()), a(y0.size());
+  std::vector<Batch> y(y0.size()), dydt(y0.size()), a(model->n_linearization_coefficients());
   for (std::size_t s = 0; s < y0.size(); ++s)
     y[s] = Batch(y0[s]);
   const Batch i_app(0.0);

@@ -16,6 +16,14 @@ namespace musculus::cell
     throw InputError("model '" + name() + "' has no state '" + state_name +
                      "' (its states: " + names + ")");
   }
+
+  unsigned int CellModel::n_linearization_coefficients() const
+  {
+    unsigned int n = n_states();
+    for (const auto &chain : stiff_chains())
+      n += 2 * (static_cast<unsigned int>(chain.size()) - 1);
+    return n;
+  }
 } // namespace musculus::cell
 
 #include "cell/hodgkin_huxley_1952.h"

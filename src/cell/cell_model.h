@@ -41,10 +41,10 @@ namespace musculus::cell
    *
    * The right-hand side exists for one cell (double) and for a SIMD batch of cells in
    * structure-of-arrays layout (y[s] holds state s of Batch::size cells); both come from one kernel
-   * written over a scalar type. For Rush–Larsen-type integrators, the batched version can also
-   * return, for every state, the coefficient a_s = d f_s / d y_s of the states listed in
-   * rush_larsen_states() (gating variables, f_s = a_s y_s + b_s with a_s independent of y_s); it is
-   * zero for the others.
+   * written over a scalar type. For the fast integrators, the batched version can also return
+   * linearization coefficients (see rhs_batch()): a_s = d f_s / d y_s for the states listed in
+   * rush_larsen_states() (gating variables, f_s = a_s y_s + b_s with a_s independent of y_s), and
+   * the stiff Jacobian of the stiff_chains() (stiff linear exchanges between a few states).
    */
   class CellModel
   {
@@ -97,8 +97,15 @@ namespace musculus::cell
     /// f(t, y) for one cell, with applied current @p i_app (uA/cm^2) plus the own stimulus at @p t.
     virtual void rhs(double t, const double *y, double i_app, double *dydt) const = 0;
 
-    /// f(t, y) for a batch of cells (structure of arrays, y[s] = state s of every lane).
-    /// If @p a is not null, it receives the Rush–Larsen coefficients (see the class comment).
+    /**
+     * f(t, y) for a batch of cells (structure of arrays, y[s] = state s of every lane).
+     * If @p a is not null (n_linearization_coefficients() entries), it receives the linearization
+     * coefficients (s < n_states()): a[s] = d f_s / d y_s for the states of rush_larsen_states();
+     * for a state of a stiff chain, the diagonal entry of the chain's stiff Jacobian J (the
+     * derivative of the exchanges within the chain only); 0 for the others. Then, chain after
+     * chain (in the order of stiff_chains()), for each link j of a chain c: J(c_j, c_{j+1}) and
+     * J(c_{j+1}, c_j).
+     */
     virtual void rhs_batch(double t,
                            const Batch *y,
                            const Batch &i_app,
@@ -111,6 +118,20 @@ namespace musculus::cell
     {
       return std::vector<bool>(n_states(), false);
     }
+
+    /**
+     * Chains of states coupled by stiff linear exchanges (Shorten: Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2
+     * through ATP binding, RyR release and SR diffusion, and Ca_2 - Ca_ATP2): state c_j exchanges
+     * with c_{j-1} and c_{j+1} only, so the stiff part of the Jacobian on a chain is tridiagonal.
+     * The fast scheme integrates each chain linearly implicitly with it (see fast_step()). Chain
+     * states are not in rush_larsen_states(), and a state is in at most one chain.
+     */
+    virtual std::vector<std::vector<unsigned int>> stiff_chains() const { return {}; }
+    /**
+     * Size of the coefficient array of rhs_batch(): n_states() plus 2 (m - 1) for every chain of m
+     * states.
+     */
+    unsigned int n_linearization_coefficients() const;
 
   protected:
     OwnStimulus own_stimulus = OwnStimulus::none;

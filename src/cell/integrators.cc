@@ -40,6 +40,28 @@ namespace musculus::cell
       return xsimd::select(xsimd::abs(z) < Batch(1e-8), Batch(1.0) + 0.5 * z, xsimd::expm1(z) / z);
     }
 
+    /// Longest stiff chain batch_step() handles.
+    constexpr std::size_t max_chain_length = 8;
+
+    /// How batch_step() integrates a state.
+    enum class StateKind : unsigned char
+    {
+      explicit_step, ///< forward Euler / Heun
+      rush_larsen,   ///< exponential with its coefficient a_s (CellModel::rush_larsen_states)
+      chain          ///< linearly implicit, with its stiff chain (CellModel::stiff_chains)
+    };
+
+    /**
+     * A stiff chain of the model and the LU factors of its tridiagonal matrix I - gamma dt J
+     * (Thomas algorithm; I - gamma dt J is an M-matrix for an exchange J, so no pivoting).
+     */
+    struct Chain
+    {
+      std::vector<unsigned int> states;
+      unsigned int first_link; ///< index of J(c_0, c_1) in the coefficient array
+      std::vector<Batch> multiplier, inverse_pivot, upper;
+    };
+
     /**
      * Scratch of one batched step: stage values of every state (structure of arrays, one Batch per
      * state). Owned by one call of fast_step() or by one RushLarsenIntegrator::advance().
@@ -48,22 +70,100 @@ namespace musculus::cell
     {
       explicit StepWorkspace(const CellModel &model)
           : n_states(model.n_states())
-          , rush_larsen(model.rush_larsen_states())
+          , kind(n_states, StateKind::explicit_step)
           , y0(n_states)
           , y1(n_states)
           , f0(n_states)
           , f1(n_states)
-          , a0(n_states)
-          , a1(n_states)
+          , k1(n_states)
+          , a0(model.n_linearization_coefficients())
+          , a1(model.n_linearization_coefficients())
       {
+        const std::vector<bool> rush_larsen = model.rush_larsen_states();
+        for (unsigned int s = 0; s < n_states; ++s)
+          if (rush_larsen[s])
+            kind[s] = StateKind::rush_larsen;
+        unsigned int link = n_states;
+        for (const auto &states : model.stiff_chains())
+          {
+            // batch_step() solves a chain in a fixed-size scratch array.
+            if (states.size() < 2 || states.size() > max_chain_length)
+              throw SolverError("cell model '" + model.name() + "' has a stiff chain of " +
+                                std::to_string(states.size()) + " states (2 to " +
+                                std::to_string(max_chain_length) + " supported)");
+            Chain c;
+            c.states     = states;
+            c.first_link = link;
+            link += 2 * (static_cast<unsigned int>(states.size()) - 1);
+            c.multiplier.resize(states.size());
+            c.inverse_pivot.resize(states.size());
+            c.upper.resize(states.size());
+            for (const unsigned int s : states)
+              kind[s] = StateKind::chain;
+            chains.push_back(std::move(c));
+          }
       }
 
       unsigned int n_states;
-      std::vector<bool> rush_larsen;
-      std::vector<Batch> y0, y1, f0, f1, a0, a1;
+      std::vector<StateKind> kind;
+      std::vector<Chain> chains;
+      std::vector<Batch> y0, y1, f0, f1, k1, a0, a1;
     };
 
-    /// One fast step of the cells in the lanes of ws.y0; the result is left in ws.y1.
+    /// Factorizes I - gamma_dt J of @p chain, J from the coefficients @p a.
+    inline void factorize(Chain &chain, const Batch *a, const double gamma_dt)
+    {
+      const std::size_t m    = chain.states.size();
+      Batch pivot            = 1.0 - gamma_dt * a[chain.states[0]];
+      chain.inverse_pivot[0] = 1.0 / pivot;
+      for (std::size_t j = 1; j < m; ++j)
+        {
+          const unsigned int link = chain.first_link + 2 * static_cast<unsigned int>(j - 1);
+          chain.upper[j - 1]      = -gamma_dt * a[link];     // row j-1, column j
+          const Batch lower       = -gamma_dt * a[link + 1]; // row j, column j-1
+          chain.multiplier[j]     = lower * chain.inverse_pivot[j - 1];
+          pivot = 1.0 - gamma_dt * a[chain.states[j]] - chain.multiplier[j] * chain.upper[j - 1];
+          chain.inverse_pivot[j] = 1.0 / pivot;
+        }
+    }
+
+    /// Solves (I - gamma dt J) x = b on @p chain (factorized) in place: @p x holds b on entry.
+    inline void solve(const Chain &chain, Batch *x)
+    {
+      const std::size_t m = chain.states.size();
+      for (std::size_t j = 1; j < m; ++j)
+        x[j] -= chain.multiplier[j] * x[j - 1];
+      x[m - 1] *= chain.inverse_pivot[m - 1];
+      for (std::size_t j = m - 1; j-- > 0;)
+        x[j] = (x[j] - chain.upper[j] * x[j + 1]) * chain.inverse_pivot[j];
+    }
+
+    /**
+     * gamma of ROS2: both roots 1 +- 1/sqrt(2) make it L-stable. Verwer et al. take 1 + 1/sqrt(2)
+     * (positive stability function); 1 - 1/sqrt(2) has a 34 times smaller error constant
+     * (|1/3 - gamma| in e^z - R(z) = (1/3 - gamma) z^3 + ...), and measured on a Shorten twitch at
+     * 2.5e-3 ms peak A_2 within 1.6e-4 instead of 2e-3 of CVODE; its R(z) is negative but above
+     * -0.21 for z < -2.4, so the stiff modes still decay by a factor 5 per step (no negative
+     * concentrations seen in 40 Hz x 500 ms trains).
+     */
+    const double ros2_gamma = 1.0 - 1.0 / std::sqrt(2.0);
+
+    /**
+     * One fast step of the cells in the lanes of ws.y0; the result is left in ws.y1. Three
+     * partitions, all reducing to Heun's rule (Euler's for rush-larsen-euler) as the stiffness
+     * goes to 0, so that the combination keeps their order:
+     * - Rush–Larsen states: exponential steps of y' = a_k y + b_k (predictor at y0, corrector with
+     *   the average of the linearizations at y0 and at the predictor);
+     * - stiff chains: ROS2 (Verwer, Spee, Blom, Hundsdorfer 1999), a two-stage Rosenbrock–W method
+     *   that is L-stable and second order whatever the Jacobian approximation (so J may omit the
+     *   non-stiff couplings), with the chain's
+     *   tridiagonal stiff Jacobian at y0: (I - gamma dt J) k1 = f(y0), (I - gamma dt J) k2 =
+     *   f(y0 + dt k1) - 2 k1, y1 = y0 + dt (3 k1 + k2)/2; for rush-larsen-euler the linearly
+     *   implicit Euler step (I - dt J) k1 = f(y0), y1 = y0 + dt k1. J conserves what the chain
+     *   exchanges, so the step does too;
+     * - the other states: Heun (Euler).
+     * An equilibrium of f is a fixed point of the step (f0 = f1 = 0 give y1 = y0).
+     */
     void batch_step(const CellModel &model,
                     const double t,
                     const double dt,
@@ -72,29 +172,65 @@ namespace musculus::cell
                     StepWorkspace &ws)
     {
       const unsigned int n = ws.n_states;
-      model.rhs_batch(t, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
-      // Predictor (and the whole step of the Euler variant): exponential for the Rush–Larsen
-      // states, forward Euler for the others.
+      const bool euler     = scheme == FastScheme::rush_larsen_euler;
+      // The model depends on t only through its own stimulus, which is constant on a step (steps
+      // never straddle its edges). Sampling it at the midpoint keeps it on in the corrector of a
+      // pulse's last step, where t + dt is the edge itself: sampling at t + dt would drop half of
+      // that step's charge (a first-order error, 0.2 mV in vS at 2.5e-3 ms).
+      const double t_mid = t + 0.5 * dt;
+      model.rhs_batch(t_mid, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
+      // Stage 1: the predictor (and the whole step of the Euler variant).
       for (unsigned int s = 0; s < n; ++s)
-        ws.y1[s] = ws.rush_larsen[s] ? ws.y0[s] + dt * phi(ws.a0[s] * dt) * ws.f0[s]
-                                     : ws.y0[s] + dt * ws.f0[s];
-      if (scheme == FastScheme::rush_larsen_euler)
+        if (ws.kind[s] == StateKind::rush_larsen)
+          ws.y1[s] = ws.y0[s] + dt * phi(ws.a0[s] * dt) * ws.f0[s];
+        else if (ws.kind[s] == StateKind::explicit_step)
+          ws.y1[s] = ws.y0[s] + dt * ws.f0[s];
+      Batch x[max_chain_length];
+      for (Chain &chain : ws.chains)
+        {
+          const std::size_t m = chain.states.size();
+          factorize(chain, ws.a0.data(), (euler ? 1.0 : ros2_gamma) * dt);
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f0[chain.states[j]];
+          solve(chain, x);
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              ws.k1[chain.states[j]] = x[j];
+              ws.y1[chain.states[j]] = ws.y0[chain.states[j]] + dt * x[j];
+            }
+        }
+      if (euler)
         return;
 
-      // Corrector (Heun): the trapezoidal average of the two slopes; for Rush–Larsen states the
-      // average of the two linearizations y' = a_k y + b_k (b_k = f_k - a_k y_k), solved exactly,
-      // which is second order and reduces to Heun's rule as a -> 0.
-      model.rhs_batch(t + dt, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
+      // Stage 2: the corrector.
+      model.rhs_batch(t_mid, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
+      for (const Chain &chain : ws.chains)
+        {
+          const std::size_t m = chain.states.size();
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f1[chain.states[j]] - 2.0 * ws.k1[chain.states[j]];
+          solve(chain, x);
+          // Stored in f1, no longer needed for these states (y1 is still read below).
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              const unsigned int s = chain.states[j];
+              ws.f1[s]             = ws.y0[s] + dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
+            }
+        }
       for (unsigned int s = 0; s < n; ++s)
-        if (ws.rush_larsen[s])
+        if (ws.kind[s] == StateKind::rush_larsen)
           {
+            // The average of the linearizations y' = a_k y + b_k (b_k = f_k - a_k y_k), solved
+            // exactly: second order, and Heun's rule as a -> 0.
             const Batch a_mean = 0.5 * (ws.a0[s] + ws.a1[s]);
             const Batch slope =
               0.5 * (ws.f0[s] + ws.f1[s]) + 0.5 * ws.a1[s] * (ws.y0[s] - ws.y1[s]);
             ws.y1[s] = ws.y0[s] + dt * phi(a_mean * dt) * slope;
           }
-        else
+        else if (ws.kind[s] == StateKind::explicit_step)
           ws.y1[s] = ws.y0[s] + (0.5 * dt) * (ws.f0[s] + ws.f1[s]);
+        else
+          ws.y1[s] = ws.f1[s];
     }
   } // namespace
 

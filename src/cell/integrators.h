@@ -15,8 +15,11 @@
  * - CvodeIntegrator, the reference: SUNDIALS CVODE, BDF with Newton iterations and a dense direct
  *   linear solver (difference-quotient Jacobian), adaptive step under given tolerances.
  * - RushLarsenIntegrator, the fast fixed-step scheme: Rush–Larsen (exponential) steps for the
- * states of CellModel::rush_larsen_states() and explicit steps for the others; "rush-larsen-heun"
- * (second order, the default) or "rush-larsen-euler" (first order, Rush & Larsen 1978).
+ * states of CellModel::rush_larsen_states() (gating variables), linearly implicit steps for the
+ * stiff chains of CellModel::stiff_chains() (Shorten: the Ca2+ exchanges with ATP, the terminal
+ * cisterna and the SR) and explicit steps for the others; "rush-larsen-heun" (second order, the
+ * default: Heun, with ROS2 on the chains) or "rush-larsen-euler" (first order, Rush & Larsen 1978,
+ * with linearly implicit Euler on the chains).
  *
  * Both stop at every edge of the model's own stimulus pulses (CellModel::own_stimulus_edges()), so
  * a 0.5 ms pulse is never stepped over, whatever the step.
@@ -29,25 +32,28 @@ namespace musculus::cell
   /// The fast fixed-step schemes (see RushLarsenIntegrator).
   enum class FastScheme
   {
-    rush_larsen_euler, ///< exponential Euler for the gating states, forward Euler for the rest
-    rush_larsen_heun ///< second-order: Heun's predictor–corrector, exponential for gating states
+    rush_larsen_euler, ///< exponential Euler for the gating states, linearly implicit Euler for
+                       ///< the stiff chains, forward Euler for the rest
+    rush_larsen_heun   ///< second order: Heun's predictor–corrector, exponential for the gating
+                       ///< states, ROS2 (Rosenbrock–W) for the stiff chains
   };
 
   /**
    * Default scheme of the fast path, chosen by measurement against CVODE (rtol 1e-10) on a 100 ms
-   * Shorten twitch: at equal step rush-larsen-heun is 10–20 times more accurate than
-   * rush-larsen-euler for twice the cost (max |vS - vS_ref| 0.0076 vs 0.135 mV at dt = 1e-4 ms).
+   * Shorten twitch: at equal step rush-larsen-heun is far more accurate than rush-larsen-euler for
+   * twice the cost (src/cell/README.md has the table).
    */
   constexpr FastScheme default_fast_scheme = FastScheme::rush_larsen_heun;
   /**
-   * Default step of the fast scheme (ms). The explicit (non-Rush–Larsen) states bound it: Ca2+
-   * exchange with the tiny terminal-cisterna volume V_SR1 (4.3e-4 um^3; SR diffusion tau_SR_R /
-   * V_SR1 = 1700/ms at rest, RyR release i2 O / V_SR1 far above that during a twitch) makes
-   * rush-larsen-heun unstable above about 5e-4 ms for shorten-fast. At 1e-4 ms (a factor 5 below
-   * the limit) a 100 ms twitch stays within 0.008 mV (fast) and 0.013 mV (slow) of CVODE, peak A_2
-   * within 1e-6 relative.
+   * Default step of the fast scheme (ms): half the fibres' default splitting step (0.005 ms), so
+   * that each Strang half step is one cell step. With the stiff Ca2+ exchanges on linearly implicit
+   * chains, no step bound of the explicit part is near it (the stiffest explicit states, Mg1 at
+   * 190/ms and the membrane during the upstroke, limit Heun at about 1e-2 ms). Against CVODE on a
+   * 100 ms twitch (published stimulus 150 uA/cm^2 for 0.5 ms): max |vS - vS_ref| 0.057 mV (fast) /
+   * 0.014 mV (slow), peak A_2 within 1.6e-4 (fast) / 1.3e-4 (slow) relative, observed order 2.
+   * Before the chains, explicit Ca2+ states made the scheme unstable above 5e-4 ms.
    */
-  constexpr double default_fast_dt = 1e-4;
+  constexpr double default_fast_dt = 2.5e-3;
 
   /// "rush-larsen-euler" / "rush-larsen-heun".
   std::string to_string(FastScheme scheme);

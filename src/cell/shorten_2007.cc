@@ -351,6 +351,31 @@ namespace musculus::cell
     a[St::O_3] = -k_Lm * f_3 - 3.0 * k_Cm * f - k_C / f;
     a[St::C_4] = -4.0 * k_Cm - k_L / f_4;
     a[St::O_4] = -4.0 * f * k_Cm - k_Lm * f_4;
+    // The stiff chains (shorten_stiff_chains): the Jacobian of the exchanges within each chain
+    // only, so that the chain's linearly implicit step conserves Ca2+ (volume-weighted column sums
+    // of J are zero). The non-stiff terms of these states (Ca2+ diffusion V_1 -> V_2 91/ms,
+    // parvalbumin, troponin, SERCA of V_2, ...) are left to the explicit part.
+    const Number d_SERCA_1  = prm.nu_SR * prm.K_SR / ((Ca_1 + prm.K_SR) * (Ca_1 + prm.K_SR));
+    const Number exchange_1 = prm.i2 * O_sum + prm.L_e; // release + leak, V_1 <-> V_SR1
+    const Number binding_1  = prm.k_CATP_on * ATP1;
+    const Number binding_2  = prm.k_CATP_on * ATP2;
+    a[St::Ca_ATP1]          = Number(-prm.k_CATP_off);
+    a[St::Ca_1]             = -(exchange_1 + d_SERCA_1) / V_1 - binding_1;
+    a[St::Ca_SR1]           = -(exchange_1 + prm.tau_SR_R) / V_SR1;
+    a[St::Ca_SR2]           = Number(-prm.tau_SR_R / V_SR2);
+    a[St::Ca_2]             = -binding_2;
+    a[St::Ca_ATP2]          = Number(-prm.k_CATP_off);
+    Number *link            = a + St::n_states;
+    // Chain Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2: J(c_j, c_j+1), J(c_j+1, c_j) for each link.
+    link[0] = binding_1;
+    link[1] = Number(prm.k_CATP_off);
+    link[2] = exchange_1 / V_1;
+    link[3] = (exchange_1 + d_SERCA_1) / V_SR1;
+    link[4] = Number(prm.tau_SR_R / V_SR1);
+    link[5] = Number(prm.tau_SR_R / V_SR2);
+    // Chain Ca_2 - Ca_ATP2.
+    link[6] = Number(prm.k_CATP_off);
+    link[7] = binding_2;
   }
 
   template void shorten_2007_rhs<double>(const ShortenParameters &,
@@ -373,6 +398,12 @@ namespace musculus::cell
                                  St::O_4, St::C_0, St::C_1, St::C_2, St::C_3, St::C_4})
       rl[s] = true;
     return rl;
+  }
+
+  std::vector<std::vector<unsigned int>> shorten_stiff_chains()
+  {
+    using St = ShortenState;
+    return {{St::Ca_ATP1, St::Ca_1, St::Ca_SR1, St::Ca_SR2}, {St::Ca_2, St::Ca_ATP2}};
   }
 
   ShortenParameters ShortenParameters::fast_twitch()
@@ -756,5 +787,10 @@ namespace musculus::cell
   std::vector<bool> ShortenModel::rush_larsen_states() const
   {
     return shorten_rush_larsen_states();
+  }
+
+  std::vector<std::vector<unsigned int>> ShortenModel::stiff_chains() const
+  {
+    return shorten_stiff_chains();
   }
 } // namespace musculus::cell

@@ -243,9 +243,12 @@ namespace musculus::cell
    * @param[in]  i_app  applied current (uA/cm^2, depolarizing when positive): it takes the place of
    * the CellML's stimulus I_HH in \f$ I_{ionic,s} = \dots - I_{HH} \f$
    * @param[out] dydt   dy/dt, 56 values (per ms)
-   * @param[out] a      if not null: for the states of shorten_rush_larsen_states(), the Rush–Larsen
-   *                    coefficient \f$ a_s = \partial f_s / \partial y_s \f$ (f_s is affine in y_s
-   * for these states); 0 for the others
+   * @param[out] a      if not null (n_states + 8 entries): for the states of
+   *                    shorten_rush_larsen_states(), the coefficient \f$ a_s = \partial f_s /
+   *                    \partial y_s \f$ (f_s is affine in y_s for these states); for the states of
+   *                    shorten_stiff_chains(), the diagonal of the chains' stiff Jacobian; 0 for
+   *                    the others; then the off-diagonal entries of the chains (see
+   *                    CellModel::rhs_batch)
    */
   template <typename Number>
   void shorten_2007_rhs(const ShortenParameters &prm,
@@ -256,6 +259,13 @@ namespace musculus::cell
 
   /// The states Rush–Larsen schemes integrate exponentially in Shorten 2007 (see shorten_2007_rhs).
   std::vector<bool> shorten_rush_larsen_states();
+  /**
+   * The stiff chains of Shorten 2007 (CellModel::stiff_chains): Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2
+   * (ATP binding k_CATP_on ATP1 = 120/ms; RyR release and leak between V_1 and the terminal
+   * cisterna V_SR1 = 4.3e-4 um^3, up to 1e5/ms during release; SR diffusion tau_SR_R / V_SR1 =
+   * 1745/ms) and Ca_2 - Ca_ATP2 (ATP binding).
+   */
+  std::vector<std::vector<unsigned int>> shorten_stiff_chains();
 
   /**
    * Shorten 2007 behind the CellModel interface: "shorten-fast" (published fast-twitch set and
@@ -299,6 +309,7 @@ namespace musculus::cell
                    Batch *dydt,
                    Batch *a = nullptr) const override;
     std::vector<bool> rush_larsen_states() const override;
+    std::vector<std::vector<unsigned int>> stiff_chains() const override;
 
     /// The parameter set, by field (read-only; set parameters by name with set_parameter()).
     const ShortenParameters &parameters() const { return prm; }

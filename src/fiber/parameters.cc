@@ -93,16 +93,18 @@ namespace musculus::fiber
                       "solution at this step for the upstroke detection. SPEC.md section 5.");
     prm.declare_entry(
       "Cell time step",
-      "0.00025",
+      "0.0025",
       Patterns::Double(0),
       "Largest step of the cell model's fast scheme (ms); a splitting sub-step takes as "
-      "many equal cell steps as this requires (0.001 and 0.0005 ms let Ca_1 of Shorten "
-      "become NaN during an action potential in a fibre). SPEC.md sections 4 and 5.");
+      "many equal cell steps as this requires. The default is one cell step per Strang half "
+      "step; the scheme is stable up to at least 0.005 ms (src/cell/README.md). SPEC.md "
+      "sections 4 and 5.");
     prm.declare_entry("Cell scheme",
                       "rush-larsen-heun",
                       Patterns::Selection("rush-larsen-heun|rush-larsen-euler"),
                       "Fast scheme of the cell step (src/cell/integrators.h): second-order Heun or "
-                      "first-order Euler, exponential for the gating variables.");
+                      "first-order Euler, exponential for the gating variables, linearly implicit "
+                      "for the stiff Ca2+ exchanges.");
     prm.declare_entry(
       "Rest time step",
       "0.005",

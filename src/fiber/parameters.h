@@ -75,9 +75,8 @@ namespace musculus::fiber
     MassMatrix mass           = MassMatrix::consistent;
     double time_step = 0.005; ///< splitting step (ms); also the reference path's sampling step
     /// Largest step of the cell model's fast scheme (ms); each splitting sub-step takes as many as
-    /// needed.
-    double cell_time_step =
-      0.00025; // 0.001 and 0.0005 let Ca_1 of Shorten become NaN during an AP in a fibre
+    /// needed. The default is cell::default_fast_dt: one cell step per Strang half step.
+    double cell_time_step = 0.0025;
     /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
     std::string cell_scheme = "rush-larsen-heun";
     /// Splitting step while the fibre is quiescent (ms); equal to time_step switches it off.

@@ -8,6 +8,7 @@
 #include "cell/shorten_2007.h"
 #include "io/input_error.h"
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -170,7 +171,7 @@ TEST(CellModel, BatchEqualsScalarLaneByLane)
       const auto states            = twitch_states(*model);
       const unsigned int n         = model->n_states();
       constexpr unsigned int width = Batch::size;
-      std::vector<Batch> y(n), f(n), a(n);
+      std::vector<Batch> y(n), f(n), a(model->n_linearization_coefficients());
       alignas(64) double lane[width], current[width];
       for (unsigned int s = 0; s < n; ++s)
         {
@@ -206,14 +207,21 @@ TEST(CellModel, RushLarsenCoefficientsAreDiagonalDerivatives)
       auto model           = make_cell_model(name);
       const unsigned int n = model->n_states();
       const auto rl        = model->rush_larsen_states();
+      std::vector<bool> in_chain(n, false);
+      for (const auto &chain : model->stiff_chains())
+        for (const unsigned int s : chain)
+          in_chain[s] = true;
       for (const auto &state : twitch_states(*model))
         {
-          std::vector<Batch> y(n), f(n), a(n);
+          std::vector<Batch> y(n), f(n), a(model->n_linearization_coefficients());
           for (unsigned int s = 0; s < n; ++s)
             y[s] = Batch(state[s]);
           model->rhs_batch(0.0, y.data(), Batch(0.0), f.data(), a.data());
           for (unsigned int s = 0; s < n; ++s)
             {
+              EXPECT_FALSE(rl[s] && in_chain[s]) << model->state_info()[s].name;
+              if (in_chain[s])
+                continue; // StiffChainJacobian
               if (!rl[s])
                 {
                   EXPECT_EQ(a[s].get(0), 0.0);
@@ -228,6 +236,83 @@ TEST(CellModel, RushLarsenCoefficientsAreDiagonalDerivatives)
               const double derivative = (fp[s] - fm[s]) / (2 * h);
               EXPECT_TRUE(approx(a[s].get(0), derivative, 1e-6, 1e-5))
                 << name << " state " << model->state_info()[s].name;
+            }
+        }
+    }
+}
+
+// If this fails, the stiff chains of Shorten 2007 are not what the fast scheme's linearly implicit
+// step assumes: each off-diagonal entry J(c_j, c_k) must be the derivative d f_cj / d y_ck (central
+// difference), each diagonal entry must lie between the full derivative and 0 (it keeps only the
+// exchanges within the chain), and J must conserve Ca2+: the volume-weighted column sums are 0
+// (else the step would create or destroy Ca2+ at every step and A_2 would drift).
+TEST(CellModel, StiffChainJacobian)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      auto model           = make_cell_model(name);
+      const unsigned int n = model->n_states();
+      const auto chains    = model->stiff_chains();
+      ASSERT_EQ(chains.size(), 2u);
+      ASSERT_EQ(model->n_linearization_coefficients(), n + 8);
+      // Compartment volumes of shorten_2007_rhs (um^3).
+      const double section = M_PI * std::pow(model->parameter("R_R"), 2);
+      const double L_x     = model->parameter("L_x");
+      const double V_1 = 0.01 * 0.95 * L_x * section, V_2 = 0.99 * 0.95 * L_x * section;
+      const double V_SR1 = 0.01 * 0.05 * L_x * section, V_SR2 = 0.99 * 0.05 * L_x * section;
+      std::map<unsigned int, double> volume = {{ShortenState::Ca_ATP1, V_1},
+                                               {ShortenState::Ca_1, V_1},
+                                               {ShortenState::Ca_SR1, V_SR1},
+                                               {ShortenState::Ca_SR2, V_SR2},
+                                               {ShortenState::Ca_2, V_2},
+                                               {ShortenState::Ca_ATP2, V_2}};
+      for (const auto &state : twitch_states(*model))
+        {
+          std::vector<Batch> y(n), f(n), a(model->n_linearization_coefficients());
+          for (unsigned int s = 0; s < n; ++s)
+            y[s] = Batch(state[s]);
+          model->rhs_batch(0.0, y.data(), Batch(0.0), f.data(), a.data());
+          const auto derivative = [&](const unsigned int row, const unsigned int column) {
+            std::vector<double> yp = state, ym = state, fp(n), fm(n);
+            const double h = 1e-6 * std::max(1e-3, std::abs(state[column]));
+            yp[column] += h;
+            ym[column] -= h;
+            model->rhs(0.0, yp.data(), 0.0, fp.data());
+            model->rhs(0.0, ym.data(), 0.0, fm.data());
+            return (fp[row] - fm[row]) / (2 * h);
+          };
+          unsigned int link = n;
+          for (const auto &chain : chains)
+            {
+              const std::size_t m = chain.size();
+              // J as a dense m x m matrix.
+              std::vector<std::vector<double>> J(m, std::vector<double>(m, 0.0));
+              for (std::size_t j = 0; j < m; ++j)
+                J[j][j] = a[chain[j]].get(0);
+              for (std::size_t j = 0; j + 1 < m; ++j, link += 2)
+                {
+                  J[j][j + 1] = a[link].get(0);
+                  J[j + 1][j] = a[link + 1].get(0);
+                  for (const auto [r, c] : {std::pair{j, j + 1}, std::pair{j + 1, j}})
+                    EXPECT_TRUE(approx(J[r][c], derivative(chain[r], chain[c]), 1e-6, 1e-5))
+                      << name << " J(" << model->state_info()[chain[r]].name << ", "
+                      << model->state_info()[chain[c]].name << ")";
+                }
+              for (std::size_t j = 0; j < m; ++j)
+                {
+                  const double full = derivative(chain[j], chain[j]);
+                  EXPECT_LE(J[j][j], 0.0);
+                  EXPECT_GE(J[j][j], full * (1 + 1e-6) - 1e-9)
+                    << name << " " << model->state_info()[chain[j]].name;
+                  double column_sum = 0, column_scale = 0;
+                  for (std::size_t r = 0; r < m; ++r)
+                    {
+                      column_sum += volume.at(chain[r]) * J[r][j];
+                      column_scale += std::abs(volume.at(chain[r]) * J[r][j]);
+                    }
+                  EXPECT_LE(std::abs(column_sum), 1e-12 * column_scale)
+                    << name << " column " << model->state_info()[chain[j]].name;
+                }
             }
         }
     }

@@ -1,17 +1,19 @@
 /**
- * The fast fixed-step scheme (Rush–Larsen–Heun at its default step) against the CVODE reference on
- * a single twitch (issue 2: "the fast scheme's accuracy against the reference at the default
- * step").
+ * The fast fixed-step scheme (Rush–Larsen–Heun with ROS2 on the stiff Ca2+ chains) against the
+ * CVODE reference on a single twitch (issue 2: "the fast scheme's accuracy against the reference at
+ * the default step"; issue 3: the step of the fibres).
  *
- * Tolerances (measured errors in brackets, dt = 1e-4 ms, 100 ms twitch):
- *   max over the trace of |vS - vS_ref|          <= 0.05 mV      [fast 0.0076, slow 0.013]
- *   peak vS                                        within 0.01 mV [fast 3e-4, slow 6e-4]
+ * Tolerances (measured errors in brackets, default dt = 2.5e-3 ms, 100 ms twitch):
+ *   max over the trace of |vS - vS_ref|          <= 0.15 mV      [fast 0.057, slow 0.014]
+ *   peak vS                                        within 0.05 mV
  *   time of the vS peak                            within 0.02 ms
- *   max over the trace of |A_2 - A_2_ref| / peak  <= 1e-5         [fast 4e-7, slow 1.1e-6]
+ *   max over the trace of |A_2 - A_2_ref| / peak  <= 5e-4         [fast 1.6e-4, slow 1.3e-4]
  */
 #include "approx.h"
 #include "cell/shorten_2007.h"
 #include "cell_test_support.h"
+
+#include <map>
 
 using namespace musculus;
 using namespace musculus::cell;
@@ -19,20 +21,43 @@ using musculus::testing::approx;
 
 namespace
 {
-  void compare_with_cvode(const std::string &name)
+  /// The CVODE reference twitch (rtol 1e-10), sampled every 0.01 ms, once per model.
+  const musculus::testing::Trajectory &reference_twitch(const CellModel &model)
+  {
+    static std::map<std::string, musculus::testing::Trajectory> cache;
+    auto it = cache.find(model.name());
+    if (it == cache.end())
+      {
+        CvodeOptions options;
+        options.relative_tolerance = 1e-10;
+        options.absolute_tolerance = 1e-12;
+        CvodeIntegrator cvode(options);
+        it =
+          cache
+            .emplace(model.name(),
+                     musculus::testing::integrate(model, cvode, model.initial_state(), 100.0, 0.01))
+            .first;
+      }
+    return it->second;
+  }
+
+  struct TwitchErrors
+  {
+    double max_dvS, max_dA_2_relative, peak_vS_error, peak_time_error;
+  };
+
+  /// Errors of the fast scheme at step @p dt on the 100 ms twitch against CVODE.
+  TwitchErrors twitch_errors(const std::string &name,
+                             const double dt,
+                             const FastScheme scheme = default_fast_scheme)
   {
     auto model = make_cell_model(name);
     model->set_own_stimulus(OwnStimulus::single);
-    CvodeOptions options;
-    options.relative_tolerance = 1e-10;
-    options.absolute_tolerance = 1e-12;
-    CvodeIntegrator cvode(options);
-    RushLarsenIntegrator fast; // default scheme and step
-    EXPECT_EQ(fast.time_step(), default_fast_dt);
-    const auto y0        = model->initial_state();
-    const auto reference = musculus::testing::integrate(*model, cvode, y0, 100.0, 0.01);
-    const auto result    = musculus::testing::integrate(*model, fast, y0, 100.0, 0.01);
-    ASSERT_EQ(reference.y.size(), result.y.size());
+    RushLarsenIntegrator fast(dt, scheme);
+    const auto &reference = reference_twitch(*model);
+    const auto result =
+      musculus::testing::integrate(*model, fast, model->initial_state(), 100.0, 0.01);
+    EXPECT_EQ(reference.y.size(), result.y.size());
 
     const unsigned int vS = ShortenState::vS, A_2 = ShortenState::A_2;
     const auto k_ref = reference.argmax(vS), k = result.argmax(vS);
@@ -43,10 +68,20 @@ namespace
         max_dvS  = std::max(max_dvS, std::abs(result.y[i][vS] - reference.y[i][vS]));
         max_dA_2 = std::max(max_dA_2, std::abs(result.y[i][A_2] - reference.y[i][A_2]));
       }
-    EXPECT_LE(max_dvS, 0.05) << name;
-    EXPECT_TRUE(approx(result.y[k][vS], reference.y[k_ref][vS], 0.01)) << name;
-    EXPECT_TRUE(approx(result.t[k], reference.t[k_ref], 0.02)) << name;
-    EXPECT_LE(max_dA_2 / peak_A_2, 1e-5) << name;
+    return {max_dvS,
+            max_dA_2 / peak_A_2,
+            std::abs(result.y[k][vS] - reference.y[k_ref][vS]),
+            std::abs(result.t[k] - reference.t[k_ref])};
+  }
+
+  void compare_with_cvode(const std::string &name)
+  {
+    EXPECT_EQ(RushLarsenIntegrator().time_step(), default_fast_dt);
+    const TwitchErrors e = twitch_errors(name, default_fast_dt);
+    EXPECT_LE(e.max_dvS, 0.15) << name;
+    EXPECT_LE(e.peak_vS_error, 0.05) << name;
+    EXPECT_LE(e.peak_time_error, 0.02 + 1e-12) << name;
+    EXPECT_LE(e.max_dA_2_relative, 5e-4) << name;
   }
 } // namespace
 
@@ -62,6 +97,84 @@ TEST(FastScheme, FastTwitchAgreesWithCvode)
 TEST(FastScheme, SlowTwitchAgreesWithCvode)
 {
   compare_with_cvode("shorten-slow");
+}
+
+// If this fails, the fast scheme is not second order: halving the step from 2e-3 to 1e-3 ms must
+// divide the errors in vS and A_2 by at least 3 (order >= 1.58; measured order 2.0). A first-order
+// defect (e.g. the own stimulus sampled at the end of a step, or a splitting error between the
+// chains and the explicit states) would give a factor near 2.
+TEST(FastScheme, SecondOrder)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      const TwitchErrors coarse = twitch_errors(name, 2e-3), fine = twitch_errors(name, 1e-3);
+      EXPECT_GE(coarse.max_dvS / fine.max_dvS, 3.0) << name;
+      EXPECT_GE(coarse.max_dA_2_relative / fine.max_dA_2_relative, 3.0) << name;
+    }
+}
+
+// If this fails, the fast scheme is not stable at twice its default step (the splitting step of the
+// fibres, 5e-3 ms): no non-finite state (RushLarsenIntegrator throws) and peak A_2 within 0.2% of
+// CVODE [measured 6.8e-4 fast, 5.9e-4 slow]. The old scheme, explicit on the Ca2+ exchanges, gave
+// NaN above 5e-4 ms.
+TEST(FastScheme, StableAtTwiceTheDefaultStep)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    for (const FastScheme scheme : {FastScheme::rush_larsen_heun, FastScheme::rush_larsen_euler})
+      {
+        TwitchErrors e{};
+        EXPECT_NO_THROW(e = twitch_errors(name, 2 * default_fast_dt, scheme)) << name;
+        if (scheme == FastScheme::rush_larsen_heun)
+          EXPECT_LE(e.max_dA_2_relative, 2e-3) << name;
+      }
+}
+
+// If this fails, the fast scheme does not follow the model at rest: from the relaxed state (SPEC.md
+// section 4) the model still relaxes slowly (A_2 changes by -0.042 uM fast / +0.067 uM slow in the
+// next 100 ms, with CVODE too), and the fast scheme at its default step must follow CVODE within
+// 1e-6 relative in every state [measured 7e-7], i.e. add no drift of its own.
+TEST(FastScheme, FollowsTheModelAtRest)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      auto model                  = make_cell_model(name);
+      const std::vector<double> y = relaxed_initial_state(*model);
+      CvodeOptions options;
+      options.relative_tolerance = 1e-10;
+      options.absolute_tolerance = 1e-12;
+      CvodeIntegrator cvode(options);
+      RushLarsenIntegrator fast;
+      std::vector<double> y_ref = y, y_fast = y;
+      cvode.advance(*model, 0.0, 100.0, 0.0, y_ref);
+      fast.advance(*model, 0.0, 100.0, 0.0, y_fast);
+      for (unsigned int s = 0; s < model->n_states(); ++s)
+        EXPECT_LE(std::abs(y_fast[s] - y_ref[s]), 1e-6 * (std::abs(y_ref[s]) + 1e-3))
+          << name << " " << model->state_info()[s].name;
+    }
+}
+
+// If this fails, an equilibrium of the model is not a fixed point of the fast scheme (every stage
+// must vanish with f): Hodgkin–Huxley at its rest state, 1000 steps.
+TEST(FastScheme, EquilibriumIsAFixedPoint)
+{
+  auto model = make_cell_model("hodgkin-huxley");
+  CvodeOptions options;
+  options.relative_tolerance = 1e-12;
+  options.absolute_tolerance = 1e-14;
+  CvodeIntegrator cvode(options);
+  std::vector<double> y = model->initial_state();
+  cvode.advance(*model, 0.0, 500.0, 0.0, y); // converged to the rest state
+  std::vector<double> f(y.size());
+  model->rhs(0.0, y.data(), 0.0, f.data());
+  double f_max = 0;
+  for (const double v : f)
+    f_max = std::max(f_max, std::abs(v));
+  ASSERT_LT(f_max, 1e-9);
+  RushLarsenIntegrator fast(0.01);
+  std::vector<double> z = y;
+  fast.advance(*model, 0.0, 10.0, 0.0, z);
+  for (std::size_t s = 0; s < y.size(); ++s)
+    EXPECT_LE(std::abs(z[s] - y[s]), 1e-9 * (1 + std::abs(y[s]))) << s;
 }
 
 // If this fails, the fixed-step integrator steps over the 0.5 ms pulse when its step is larger than

@@ -5,6 +5,7 @@
 #include "approx.h"
 #include "shorten_fibre_helpers.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 
@@ -31,6 +32,39 @@ TEST(ShortenFibre, FastAndSlowPropagateSlowIsSlower)
   EXPECT_GT(cv[0], 0.5);
   EXPECT_GT(cv[1], 0.1);
   EXPECT_LT(cv[1], cv[0]);
+}
+
+// The cell step of the fibres is stable during propagation at its default (one cell step per Strang
+// half step, 2.5e-3 ms) and at the whole splitting step (time step 0.01 ms, cell step 5e-3 ms):
+// both fibre types, 16 points per mm, every node fires once, every state stays finite
+// (Fibre::advance throws otherwise), Ca2+ stays positive. Wrong if the stiff Ca2+ exchanges were
+// integrated explicitly again: that scheme gave NaN in Ca_1 at cell steps of 5e-4 ms and above. The
+// default is checked too, so that lowering it again cannot make this test pass silently.
+TEST(ShortenFibre, CellStepStableDuringPropagation)
+{
+  FibreParameters defaults;
+  EXPECT_GE(defaults.numerics.cell_time_step, 2.5e-3);
+  for (const std::string type : {"fast", "slow"})
+    for (const double time_step : {0.005, 0.01})
+      {
+        FibreParameters prm;
+        prm.numerics.time_step      = time_step;
+        prm.numerics.cell_time_step = std::max(prm.numerics.cell_time_step, 0.5 * time_step);
+        Fibre f                     = shorten_fibre(type, 8, 16, prm);
+        f.set_firing_times({0.5});
+        double min_Ca = 1e300;
+        for (double t = 0.5; t <= 12; t += 0.5)
+          {
+            ASSERT_NO_THROW(f.advance(t)) << type << " time step " << time_step;
+            for (const char *name : {"Ca_1", "Ca_SR1", "Ca_2", "Ca_SR2"})
+              {
+                const double *c = f.state(f.model().state_index(name));
+                min_Ca          = std::min(min_Ca, *std::min_element(c, c + f.n_nodes()));
+              }
+          }
+        EXPECT_TRUE(every_node_fired(f, 1)) << type << " time step " << time_step;
+        EXPECT_GT(min_Ca, 0.0) << type << " time step " << time_step;
+      }
 }
 
 // The default stimulus elicits exactly one action potential per firing at every resolution (SPEC.md
