@@ -177,62 +177,113 @@ TEST(MechanicsSolver, FullActivationForceAndZeroForce)
 
 /*
  * Volume conservation of the mixed formulation under full activation of a fusiform block
- * (isometric, 4 elements): the total volume is conserved to solver tolerance (the constant pressure
- * mode tests int (J - 1) dV = 0); pointwise, J - 1 is only enforced weakly against the coarse Q1
- * pressures, and at full activation the fibres stretched near the fixed ends reach the unstable
- * descending limb of f_active, so the stated pointwise bound is loose: max |J - 1| < 0.4 (measured
- * 0.35 here). If the total volume check fails, the pressure coupling is wrong.
+ * (isometric, 4 elements, refinements 0 and 1). Stated bounds:
+ * - total volume: int (J - 1) dV = 0 to solver tolerance (the constant is in the Q1 pressure
+ *   space);
+ * - pointwise, J - 1 is enforced only weakly against the Q1 pressures, so it is a discretization
+ *   error: the RMS of J - 1 must shrink under refinement and be < 0.1 at refinement 1 (measured
+ *   0.149 -> 0.089), and away from the clamped ends (10 < x < 30 mm) max |J - 1| < 0.06 at
+ *   refinement 1 (measured 0.21 -> 0.039);
+ * - at the Gauss points next to the clamped edges (where a fixed face meets a free surface the
+ *   solution is singular) and where the stretched end fibres reach the strain-softening descending
+ *   limb of f_active, max |J - 1| < 0.4 at refinement 0 and < 0.25 at refinement 1 (measured 0.35,
+ *   0.20); this pointwise bound is loose by nature, not by a defect of the solver.
+ * If the total volume check fails, the pressure coupling is wrong; if the RMS does not shrink, the
+ * discretization does not converge.
  */
 TEST(MechanicsSolver, VolumeConservedUnderFullActivation)
 {
   const Point<3> size(40, 10, 10);
-  auto mesh = make_block_mesh(size, {{4, 1, 1}}, fusiform(size, 0.3));
-  QuasiStaticSolver solver(mesh, default_constants(), settings(0));
-  solver.set_uniform_activation(ActiveState{1.0, 0, 0, 0});
-  solver.solve();
-  const double dJ = solver.max_volume_change();
-  // The constant is in the Q1 pressure space, so int (J - 1) dV = 0 holds to solver tolerance.
-  double deformed   = 0;
-  const auto values = solver.point_values();
-  for (std::size_t i = 0; i < values.size(); ++i)
-    deformed += values[i].stress.J * solver.gauss_points()[i].JxW;
-  std::cout << "max |J - 1| under full activation: " << dJ << ", volume change "
-            << deformed - solver.volume() << " of " << solver.volume() << " mm^3" << std::endl;
-  EXPECT_TRUE(approx(deformed, solver.volume(), 1e-8 * solver.volume()));
-  EXPECT_LT(dJ, 0.4);
-  EXPECT_GT(solver.attachment_forces()[0].along_line, 0.0);
+  const auto mesh = make_block_mesh(size, {{4, 1, 1}}, fusiform(size, 0.3));
+  double rms[2], interior[2], overall[2];
+  for (unsigned int r = 0; r < 2; ++r)
+    {
+      QuasiStaticSolver solver(mesh, default_constants(), settings(r));
+      solver.set_uniform_activation(ActiveState{1.0, 0, 0, 0});
+      solver.solve();
+      double deformed = 0, sum2 = 0, V = 0;
+      interior[r]       = 0;
+      const auto values = solver.point_values();
+      for (std::size_t i = 0; i < values.size(); ++i)
+        {
+          const auto &g  = solver.gauss_points()[i];
+          const double e = values[i].stress.J - 1;
+          deformed += values[i].stress.J * g.JxW;
+          sum2 += e * e * g.JxW;
+          V += g.JxW;
+          if (g.X[0] > 10 && g.X[0] < 30)
+            interior[r] = std::max(interior[r], std::abs(e));
+        }
+      rms[r]     = std::sqrt(sum2 / V);
+      overall[r] = solver.max_volume_change();
+      std::cout << "refinement " << r << ": volume change " << deformed - solver.volume() << " of "
+                << solver.volume() << " mm^3; |J - 1|: RMS " << rms[r] << ", max " << overall[r]
+                << ", max for 10 < x < 30 mm " << interior[r] << std::endl;
+      EXPECT_TRUE(approx(deformed, solver.volume(), 1e-8 * solver.volume()));
+      EXPECT_GT(solver.attachment_forces()[0].along_line, 0.0);
+    }
+  EXPECT_LT(rms[1], 0.8 * rms[0]);
+  EXPECT_LT(rms[1], 0.1);
+  EXPECT_LT(interior[1], 0.06);
+  EXPECT_LT(overall[0], 0.4);
+  EXPECT_LT(overall[1], 0.25);
 }
 
+namespace
+{
+  /**
+   * The Newton steps of the last load step of @p r (the iterations after the last increase of
+   * the residual) that are quadratic in the sense r_{k+1} <= 100 r_k^2 with r_k < 1e-2 and
+   * r_{k+1} > 1e-13 (above round-off); returns the largest number of consecutive ones. Linear
+   * convergence r_{k+1} = rho r_k can give at most one such step (two would need r_k >= 1e-2).
+   */
+  unsigned int consecutive_quadratic_steps(const std::vector<double> &r)
+  {
+    std::size_t start = 0;
+    for (std::size_t k = 1; k < r.size(); ++k)
+      if (!(r[k] < r[k - 1]))
+        start = k;
+    unsigned int run = 0, best = 0;
+    std::cout << "last load step: r_k+1 / r_k^2 =";
+    for (std::size_t k = start; k + 1 < r.size(); ++k)
+      {
+        std::cout << " " << r[k + 1] / (r[k] * r[k]);
+        const bool quadratic = r[k] < 1e-2 && r[k + 1] > 1e-13 && r[k + 1] <= 100 * r[k] * r[k];
+        run                  = quadratic ? run + 1 : 0;
+        best                 = std::max(best, run);
+      }
+    std::cout << std::endl;
+    return best;
+  }
+} // namespace
+
 /*
- * Quadratic convergence of Newton with the consistent tangent: once the scaled residual is small,
- * each iteration roughly squares it: r_{k+1} <= C r_k^2, i.e. log(r_{k+1}) / log(r_k) near 2. If
- * this fails, the tangent is inconsistent with the residual (linear convergence).
+ * Quadratic convergence of Newton with the consistent tangent: near the solution r_{k+1} <= C r_k^2
+ * with a constant C, shown on two consecutive steps (see consecutive_quadratic_steps()), for a
+ * stretched fusiform block at activation 0.3 (passive fibre term on; measured C = 35, 48) and for
+ * the isometric block at full activation (the stretched end fibres on the descending limb of
+ * f_active: Newton needs line search and load halving to get there, but the last load step
+ * converges quadratically, C = 1.9, 1.8). If this fails, the tangent is inconsistent with the
+ * residual (linear convergence).
  */
 TEST(MechanicsSolver, NewtonConvergesQuadratically)
 {
   const Point<3> size(40, 10, 10);
-  auto mesh          = make_block_mesh(size, {{4, 1, 1}}, fusiform(size, 0.3));
-  SolverSettings s   = settings(0);
-  s.newton_tolerance = 1e-13;
-  QuasiStaticSolver solver(mesh, default_constants(), s);
-  solver.set_attachment_displacement(4.0); // 10 % stretch: passive fibre term on
-  solver.set_uniform_activation(ActiveState{0.3, 0, 0, 0});
-  solver.solve();
-  const auto &r = solver.residual_history();
-  std::cout << "scaled residuals:";
-  for (const double v : r)
-    std::cout << " " << v;
-  std::cout << "\nratios log(r_k+1)/log(r_k):";
-  bool quadratic = false;
-  for (std::size_t k = 1; k + 1 < r.size(); ++k)
+  const auto mesh = make_block_mesh(size, {{4, 1, 1}}, fusiform(size, 0.3));
+  for (const auto &[displacement, alpha] :
+       std::vector<std::pair<double, double>>{{4.0, 0.3}, {0.0, 1.0}})
     {
-      std::cout << " " << std::log(r[k + 1]) / std::log(r[k]);
-      // A step from below 1e-2 that reaches at least r^1.8 (allowing round-off at the end).
-      if (r[k] < 1e-2 && r[k] > 1e-12 && (r[k + 1] < std::pow(r[k], 1.8) || r[k + 1] < 1e-14))
-        quadratic = true;
+      SolverSettings s   = settings(0);
+      s.newton_tolerance = 1e-13;
+      QuasiStaticSolver solver(mesh, default_constants(), s);
+      solver.set_attachment_displacement(displacement);
+      solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+      solver.solve();
+      std::cout << "displacement " << displacement << " mm, alpha " << alpha << ", "
+                << solver.residual_history().size() << " Newton iterations; ";
+      EXPECT_GE(consecutive_quadratic_steps(solver.residual_history()), 2u)
+        << "displacement " << displacement << " alpha " << alpha;
     }
-  std::cout << std::endl;
-  EXPECT_TRUE(quadratic);
 }
 
 // If these fail, a bad mesh would give a wrong answer or a crash instead of a clear message.
