@@ -1,17 +1,20 @@
 /**
  * `musculus fiber-cv`: the grid-convergence study of the conduction velocity (SPEC.md section 5):
  * one fibre per resolution, one firing at the midpoint, CV vs points per mm, and the observed
- * order.
+ * order; with --output-dir, cv_<type>.csv and cv.png (tools/plot_cv.py) in that directory.
  */
 #include "app/commands.h"
 #include "fiber/analysis.h"
 #include "fiber/fibre_group.h"
 #include "fiber/fibre_type.h"
+#include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/shell.h"
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
@@ -27,7 +30,9 @@ namespace musculus::app
       double length                   = 32;
       std::vector<double> resolutions = {2, 4, 8, 16, 32, 64, 128};
       std::string output              = "cv.csv";
-      double max_time                 = 100;
+      std::string output_dir; ///< if set: DIR/cv_<type>.csv and DIR/cv.png
+      bool no_plot    = false;
+      double max_time = 100;
     };
 
     /// Every node has its first upstroke and none is still rising.
@@ -81,6 +86,13 @@ namespace musculus::app
       const std::vector<std::string> types = o.type == "both"
                                                ? std::vector<std::string>{"fast", "slow"}
                                                : std::vector<std::string>{o.type};
+      std::string dir;
+      if (!o.output_dir.empty())
+        {
+          io::create_directories(o.output_dir);
+          dir = o.output_dir + "/";
+        }
+      std::vector<std::string> files;
       for (const auto &type : types)
         {
           const auto start = std::chrono::steady_clock::now();
@@ -88,7 +100,9 @@ namespace musculus::app
           const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
           std::string file = o.output;
-          if (types.size() > 1)
+          if (!dir.empty())
+            file = dir + "cv_" + type + ".csv";
+          else if (types.size() > 1)
             {
               const std::filesystem::path p(o.output);
               file = (p.parent_path() / (p.stem().string() + "_" + type + p.extension().string()))
@@ -115,10 +129,25 @@ namespace musculus::app
                       << fiber::observed_order(cv[cv.size() - 3], cv[cv.size() - 2], cv.back())
                       << "\n";
           io::write_csv(file, {"points_per_mm", "cv_m_per_s"}, rows);
-          std::cout << "wrote " << file << "\n";
+          std::cout << "wrote " << file << std::endl;
+          files.push_back(file);
         }
-      std::cout << "plot: python3 tools/plot_cv.py OUT.png "
-                << (types.size() > 1 ? "CV_fast.csv CV_slow.csv" : o.output) << "\n";
+      if (dir.empty() || o.no_plot)
+        {
+          std::cout << "plot: python3 tools/plot_cv.py OUT.png "
+                    << (types.size() > 1 ? "CV_fast.csv CV_slow.csv" : o.output) << "\n";
+          return;
+        }
+      std::string command = io::plotting_python() + " " +
+                            io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_cv.py") + " " +
+                            io::shell_quote(dir + "cv.png");
+      for (const auto &file : files)
+        command += " " + io::shell_quote(file);
+      if (std::system(command.c_str()) != 0)
+        std::cerr << "musculus fiber-cv: warning: the plot was not written (" << command
+                  << " failed); the CSV files are complete" << std::endl;
+      else
+        std::cout << "wrote " << dir << "cv.png" << std::endl;
     }
   } // namespace
 
@@ -137,6 +166,11 @@ namespace musculus::app
                         o->output,
                         "CSV file (points_per_mm,cv_m_per_s); with --type both, "
                         "_fast and _slow are appended to its stem");
+    command->add_option("--output-dir",
+                        o->output_dir,
+                        "Directory for cv_<type>.csv and the plot cv.png (CV vs resolution, "
+                        "tools/plot_cv.py); replaces --output");
+    command->add_flag("--no-plot", o->no_plot, "With --output-dir: do not draw cv.png");
     command->add_option("--max-time",
                         o->max_time,
                         "Longest simulated time (ms) to wait for the activation");
