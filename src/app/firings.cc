@@ -12,6 +12,8 @@
 #include "recruitment/fuglevand.h"
 #include "recruitment/statistics.h"
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
@@ -62,9 +64,14 @@ namespace musculus::app
           source = std::move(fuglevand);
         }
 
-      io::create_directories(options.output_dir);
+      // Under mpirun every process computes every MU (each MU's stream depends on the seed and
+      // its index only, so all processes agree) and the first one writes.
+      const bool root       = dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
       const std::string dir = options.output_dir + "/";
       const auto firings    = source->advance_to(t_end);
+      if (!root)
+        return;
+      io::create_directories(options.output_dir);
       recruitment::write_firings(dir + "firings.csv", firings);
 
       const auto levels = recruitment::drive_levels(*drive);

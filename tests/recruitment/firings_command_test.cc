@@ -2,8 +2,10 @@
 #include "approx.h"
 #include "io/csv.h"
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 using musculus::testing::program;
 using musculus::testing::run_command;
@@ -68,6 +70,34 @@ TEST(FiringsCommand, FiringTimesFileBypassesModel)
   const auto a = musculus::io::read_csv(dir + "/firings.csv");
   const auto b = musculus::io::read_csv(replay + "/firings.csv");
   EXPECT_EQ(a.rows, b.rows);
+}
+
+// If this fails, the firings depend on the number of processes or threads (SPEC.md section 3: the
+// same seed gives the same firing times on every process count): a run under mpirun -np 2 and one
+// with a single thread must write the same firings.csv, byte for byte, as the default run.
+TEST(FiringsCommand, SameFiringsWhateverTheProcessAndThreadCount)
+{
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
+  ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  const std::string args = " firings --no-plot -p 'Recruitment/Drive=ramp' -o ";
+  const auto one = fresh_dir("firings_np1"), two = fresh_dir("firings_np2"),
+             serial = fresh_dir("firings_serial");
+  std::string out;
+  ASSERT_EQ(run_command(program() + args + one, &out), 0) << out;
+  ASSERT_EQ(run_command("mpirun --oversubscribe -np 2 " + program() + args + two, &out), 0) << out;
+  ASSERT_EQ(run_command(program() + " firings --no-plot -p 'Recruitment/Drive=ramp'" +
+                          " -p General/Threads=1 -p 'General/Random seed=1' -o " + serial,
+                        &out),
+            0)
+    << out;
+  const auto read = [](const std::string &file) {
+    std::ifstream in(file);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string reference = read(one + "/firings.csv");
+  EXPECT_GT(reference.size(), 1000u);
+  EXPECT_EQ(read(two + "/firings.csv"), reference);
+  EXPECT_EQ(read(serial + "/firings.csv"), reference);
 }
 
 // If this fails, the raster plot is not drawn (tools/plot_firings.py with matplotlib).
