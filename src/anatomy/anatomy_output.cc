@@ -1,6 +1,8 @@
 #include "anatomy/anatomy_output.h"
 
+#include "anatomy/motor_units.h"
 #include "io/atomic_file.h"
+#include "io/vtk_polydata.h"
 
 #include <cstdint>
 #include <map>
@@ -19,23 +21,7 @@ namespace musculus::anatomy
       9,  11, 17, 15,                 // edges along z
       12, 14, 10, 16, 4,  22,         // faces x = 0, x = 1, y = 0, y = 1, z = 0, z = 1
       13};                            // centre
-
-    /// Appends raw binary arrays for VTK's appended-data section; returns each one's offset.
-    class AppendedData
-    {
-    public:
-      template <typename T>
-      std::uint64_t add(const std::vector<T> &values)
-      {
-        const std::uint64_t offset = data.size();
-        const std::uint64_t bytes  = values.size() * sizeof(T);
-        data.append(reinterpret_cast<const char *>(&bytes), sizeof(bytes));
-        data.append(reinterpret_cast<const char *>(values.data()), bytes);
-        return offset;
-      }
-      std::string data;
-    };
-  } // namespace
+  }                                   // namespace
 
   void write_mesh_vtu(const MuscleMesh &mesh, const std::string &filename)
   {
@@ -99,15 +85,19 @@ namespace musculus::anatomy
     file.commit();
   }
 
-  void
-  write_fibres_vtp(const FibreSet &fibres, const std::string &filename, const unsigned int stride)
+  void write_fibres_vtp(const FibreSet &fibres,
+                        const std::string &filename,
+                        const unsigned int stride,
+                        const std::vector<FibrePointField> &point_fields)
   {
     const unsigned int step = std::max(1u, stride);
-    std::vector<double> coordinates;
-    std::vector<std::int64_t> connectivity, offsets;
+    io::Polylines lines;
+    std::vector<std::vector<double>> values(point_fields.size());
     std::vector<std::int32_t> index, mu, type, compartment;
     std::vector<double> length;
-    for (unsigned int f = 0; f < fibres.fibres.size(); ++f)
+    std::size_t offset = 0; // of the fibre's first point in the flat point fields
+    for (unsigned int f = 0; f < fibres.fibres.size();
+         offset += fibres.fibres[f].points.size(), ++f)
       {
         const Fibre &fibre = fibres.fibres[f];
         if (fibre.points.empty())
@@ -116,51 +106,25 @@ namespace musculus::anatomy
           {
             if (i + step >= fibre.points.size())
               i = fibre.points.size() - 1; // always end at the last point
-            connectivity.push_back(coordinates.size() / 3);
             for (unsigned int d = 0; d < 3; ++d)
-              coordinates.push_back(fibre.points[i].x[d]);
+              lines.points.push_back(fibre.points[i].x[d]);
+            for (unsigned int k = 0; k < point_fields.size(); ++k)
+              values[k].push_back(point_fields[k].second->at(offset + i));
           }
-        offsets.push_back(connectivity.size());
+        lines.line_ends.push_back(lines.n_points());
         index.push_back(f);
         mu.push_back(fibre.motor_unit == static_cast<unsigned int>(-1) ? 0 : fibre.motor_unit + 1);
-        type.push_back(fibre.type == FibreType::slow ? 0 : 1);
+        type.push_back(type_code(fibre.type));
         compartment.push_back(fibre.compartment);
         length.push_back(fibre.arc_length);
       }
-
-    AppendedData appended;
-    std::ostringstream header;
-    const auto array = [&](const std::string &vtk_type,
-                           const std::string &name,
-                           const auto &values,
-                           const unsigned int components = 1) {
-      header << "<DataArray type=\"" << vtk_type << "\" Name=\"" << name
-             << "\" NumberOfComponents=\"" << components << "\" format=\"appended\" offset=\""
-             << appended.add(values) << "\"/>\n";
-    };
-    header << "<?xml version=\"1.0\"?>\n"
-           << "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-              "header_type=\"UInt64\">\n"
-           << "<PolyData>\n<Piece NumberOfPoints=\"" << coordinates.size() / 3
-           << "\" NumberOfVerts=\"0\" "
-           << "NumberOfLines=\"" << offsets.size()
-           << "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n<Points>\n";
-    array("Float64", "Points", coordinates, 3);
-    header << "</Points>\n<Lines>\n";
-    array("Int64", "connectivity", connectivity);
-    array("Int64", "offsets", offsets);
-    header << "</Lines>\n<CellData Scalars=\"MU\">\n";
-    array("Int32", "fibre", index);
-    array("Int32", "MU", mu);
-    array("Int32", "type", type);
-    array("Int32", "compartment", compartment);
-    array("Float64", "arc_length", length);
-    header << "</CellData>\n</Piece>\n</PolyData>\n<AppendedData encoding=\"raw\">\n_";
-
-    io::AtomicFile file(filename);
-    file.stream() << header.str();
-    file.stream().write(appended.data.data(), appended.data.size());
-    file.stream() << "\n</AppendedData>\n</VTKFile>\n";
-    file.commit();
+    for (unsigned int k = 0; k < point_fields.size(); ++k)
+      lines.point_fields.emplace_back(point_fields[k].first, std::move(values[k]));
+    lines.line_codes  = {{"MU", std::move(mu)},
+                         {"fibre", std::move(index)},
+                         {"type", std::move(type)},
+                         {"compartment", std::move(compartment)}};
+    lines.line_fields = {{"arc_length", std::move(length)}};
+    io::write_polylines_vtp(lines, filename);
   }
 } // namespace musculus::anatomy

@@ -4,6 +4,8 @@
 #include "anatomy/muscle_mesh.h"
 
 #include <string>
+#include <utility>
+#include <vector>
 
 /**
  * ParaView output of the anatomy (VTK XML). deal.II's DataOut writes cells of a triangulation, not
@@ -22,13 +24,18 @@ namespace musculus::anatomy
    */
   void write_mesh_vtu(const MuscleMesh &mesh, const std::string &filename);
 
+  /// A field over every fibre point (name, values fibre after fibre, point after point).
+  using FibrePointField = std::pair<std::string, const std::vector<double> *>;
+
   /**
-   * Writes the fibres as VTK poly data (.vtp): one polyline per fibre through its grid points
-   * (every
-   * @p stride-th point, always with the last one, to keep files small at h = 0.0625 mm). Cell data
-   * per fibre: fibre index, MU (1-based, 0 if not assigned), type (0 slow, 1 fast), compartment,
-   * arc length. Binary (raw appended) data. Written atomically.
+   * Writes the fibres as VTK poly data (.vtp, io::write_polylines_vtp): one polyline per fibre
+   * through its grid points (every @p stride-th point, always with the last one, to keep files
+   * small at h = 0.0625 mm). Line data: MU (1-based, 0 if not assigned), fibre index, type
+   * (type_code: 0 slow, 1 fast), compartment, arc length; point data: @p point_fields. Written
+   * atomically.
    */
-  void
-  write_fibres_vtp(const FibreSet &fibres, const std::string &filename, unsigned int stride = 1);
+  void write_fibres_vtp(const FibreSet &fibres,
+                        const std::string &filename,
+                        unsigned int stride                              = 1,
+                        const std::vector<FibrePointField> &point_fields = {});
 } // namespace musculus::anatomy

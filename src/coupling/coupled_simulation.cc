@@ -1,5 +1,6 @@
 #include "coupling/coupled_simulation.h"
 
+#include "anatomy/anatomy_output.h"
 #include "anatomy/exgrid_reader.h"
 #include "anatomy/fibre_embedding.h"
 #include "anatomy/geometry.h"
@@ -566,71 +567,17 @@ namespace musculus::coupling
     }
     if (p.output.write_fibres)
       {
-        // Fibres as polylines, every stride-th point and the last (VTK XML poly data, ASCII).
+        // Fibres as polylines, every stride-th point and the last, with V and normalized A_2.
         const std::vector<double> v = fibre_point_potential();
         std::vector<double> a, s;
         fibre_point_fields(a, s);
-        const unsigned int stride = std::max(1u, p.output.fibre_stride);
-        std::vector<std::size_t> index, offsets;
-        for (unsigned int f = 0; f < fibres.fibres.size(); ++f)
-          {
-            const std::size_t n = fibres.fibres[f].points.size(),
-                              o = homogenization->point_offset(f);
-            for (std::size_t q = 0; q < n; q += stride)
-              index.push_back(o + q);
-            if ((n - 1) % stride != 0)
-              index.push_back(o + n - 1);
-            offsets.push_back(index.size());
-          }
-        auto point_of = [&](const std::size_t i) -> const dealii::Point<3> & {
-          // Flat index back to (fibre, point): offsets are ascending.
-          static thread_local unsigned int f = 0;
-          if (f >= fibres.fibres.size() || i < homogenization->point_offset(f))
-            f = 0;
-          while (f + 1 < fibres.fibres.size() && i >= homogenization->point_offset(f + 1))
-            ++f;
-          return fibres.fibres[f].points[i - homogenization->point_offset(f)].x;
-        };
+        AssertDimension(v.size(), homogenization->n_fibre_points());
         char name[64];
         std::snprintf(name, sizeof(name), "fibres_%04u.vtp", n_paraview);
-        io::AtomicFile file(dir + "/" + name);
-        std::ostream &out = file.stream();
-        out << std::setprecision(7);
-        out << "<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"0.1\" "
-               "byte_order=\"LittleEndian\">\n"
-            << "<PolyData>\n<Piece NumberOfPoints=\"" << index.size() << "\" NumberOfLines=\""
-            << fibres.fibres.size()
-            << "\">\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" "
-               "format=\"ascii\">\n";
-        for (const std::size_t i : index)
-          {
-            const auto &x = point_of(i);
-            out << x[0] << ' ' << x[1] << ' ' << x[2] << '\n';
-          }
-        out << "</DataArray>\n</Points>\n<Lines>\n<DataArray type=\"Int64\" Name=\"connectivity\" "
-               "format=\"ascii\">\n";
-        for (std::size_t i = 0; i < index.size(); ++i)
-          out << i << (i % 16 == 15 ? '\n' : ' ');
-        out << "\n</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-        for (const std::size_t o : offsets)
-          out << o << '\n';
-        out << "</DataArray>\n</Lines>\n<PointData Scalars=\"membrane_potential\">\n"
-            << "<DataArray type=\"Float64\" Name=\"membrane_potential\" format=\"ascii\">\n";
-        for (const std::size_t i : index)
-          out << v[i] << '\n';
-        out
-          << "</DataArray>\n<DataArray type=\"Float64\" Name=\"A2_normalized\" format=\"ascii\">\n";
-        for (const std::size_t i : index)
-          out << a[i] << '\n';
-        out << "</DataArray>\n</PointData>\n<CellData>\n"
-            << "<DataArray type=\"Int32\" Name=\"motor_unit\" format=\"ascii\">\n";
-        for (const auto &f : fibres.fibres)
-          out << f.motor_unit + 1 << '\n';
-        out << "</DataArray>\n<DataArray type=\"Int32\" Name=\"fibre_type\" format=\"ascii\">\n";
-        for (const auto &f : fibres.fibres)
-          out << anatomy::type_code(f.type) << '\n';
-        out << "</DataArray>\n</CellData>\n</Piece>\n</PolyData>\n</VTKFile>\n";
-        file.commit();
+        anatomy::write_fibres_vtp(fibres,
+                                  dir + "/" + name,
+                                  p.output.fibre_stride,
+                                  {{"membrane_potential", &v}, {"A2_normalized", &a}});
         pvd_fibres.emplace_back(t, name);
         io::AtomicFile pvd(dir + "/fibres.pvd");
         dealii::DataOutBase::write_pvd_record(pvd.stream(), pvd_fibres);

@@ -3,6 +3,7 @@ add_library(musculus_io STATIC
   csv.cc
   parameter_file.cc
   progress.cc
+  vtk_polydata.cc
 )
 add_library(musculus::io ALIAS musculus_io)
 musculus_setup_target(musculus_io)
