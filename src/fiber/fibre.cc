@@ -135,6 +135,18 @@ namespace musculus::fiber
     return false;
   }
 
+  bool Fibre::stimulus_overlaps(const double t_begin, const double t_end) const
+  {
+    // With the tolerance of next_stimulus_edge(): a pulse starting within 1e-12 ms after t_begin
+    // (t_begin accumulated from rounded increments, e.g. 10 x 0.05 = 0.49999999999999994 for a
+    // firing at 0.5) counts as overlapping, so the uniform shortcut never skips part of a pulse.
+    constexpr double eps = 1e-12;
+    for (const double f : firings)
+      if (f < t_end - eps && f + fibre_spec.stimulus.duration > t_begin + eps)
+        return true;
+    return false;
+  }
+
   double Fibre::next_stimulus_edge(const double time) const
   {
     constexpr double eps = 1e-12;
@@ -227,7 +239,7 @@ namespace musculus::fiber
     // A uniform fibre without a stimulus in this interval stays uniform: K 1 = 0, so every node
     // follows one cell (SPEC.md section 5 "activity is local in time": a fibre at rest costs one
     // cell).
-    if (uniform && !stimulus_on(t) && next_stimulus_edge(t) >= t_end)
+    if (uniform && !stimulus_overlaps(t, t_end))
       advance_uniform(t_end);
     else
       advance_fast(t_end);
@@ -244,9 +256,11 @@ namespace musculus::fiber
   void Fibre::advance_uniform(const double t_end)
   {
     const double dt = fibre_spec.numerics.rest_time_step;
+    double h = 0, V_before = 0;
     while (t < t_end - 1e-12)
       {
-        const double h = std::min(dt, t_end - t);
+        h        = std::min(dt, t_end - t);
+        V_before = state(v_index)[0];
         // One batch holds node 0 (and seven copies): the cost of one SIMD cell step for the whole
         // fibre.
         const unsigned int n_saved = n;
@@ -258,7 +272,15 @@ namespace musculus::fiber
         ++stats.uniform_steps;
       }
     broadcast_node0();
-    last_max_slope = 0;
+    // One sample of dV/dt for the upstroke detectors (the last step's, the same at every node),
+    // so that the detection after the shortcut does not interpolate towards a stale sample.
+    if (h > 0)
+      {
+        const double slope = (state(v_index)[0] - V_before) / h;
+        for (auto &d : detectors)
+          d.add_sample(t - 0.5 * h, slope, fibre_spec.numerics.upstroke_threshold);
+        last_max_slope = std::abs(slope);
+      }
   }
 
   void Fibre::advance_fast(const double t_end)

@@ -128,6 +128,8 @@ namespace musculus::fiber
 
     /// Current stimulus amplitude factor at time @p t_mid (1 inside a pulse, else 0).
     bool stimulus_on(double t_mid) const;
+    /// Whether a stimulus pulse overlaps [t_begin, t_end).
+    bool stimulus_overlaps(double t_begin, double t_end) const;
     /// Next stimulus edge (onset or end) strictly after @p time, or +inf.
     double next_stimulus_edge(double time) const;
 

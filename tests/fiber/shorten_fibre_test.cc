@@ -67,6 +67,34 @@ TEST(ShortenFibre, CellStepStableDuringPropagation)
       }
 }
 
+// Advancing in increments gives the solution of one call (the coupled driver advances fibres in
+// increments): 0.05 ms increments accumulate to t = 0.49999999999999994 before a firing at 0.5 ms.
+// Wrong (found so) if the uniform shortcut skipped the part of a pulse that starts within rounding
+// of the increment's start (the AP started 0.08 ms late), or if the upstroke detection after the
+// shortcut interpolated towards a stale sample (the midpoint's activation came out at 0.29 ms,
+// before its stimulus).
+TEST(ShortenFibre, AdvanceInIncrementsEqualsOneCall)
+{
+  Fibre once = shorten_fibre("fast", 8, 8), in_steps = shorten_fibre("fast", 8, 8);
+  for (Fibre *f : {&once, &in_steps})
+    f->set_firing_times({0.5});
+  once.advance(3);
+  for (int k = 1; k <= 60; ++k)
+    in_steps.advance(k * 0.05);
+  const auto a = once.activation_times(), b = in_steps.activation_times();
+  for (unsigned int i = 0; i < once.n_nodes(); ++i)
+    {
+      // Nodes inside the stimulated region may count the stimulus's own rise as a first upstroke.
+      ASSERT_EQ(a[i].size(), b[i].size()) << "node " << i;
+      ASSERT_GE(a[i].size(), 1u) << "node " << i;
+      EXPECT_GT(b[i][0], 0.5) << "node " << i;
+      for (std::size_t k = 0; k < a[i].size(); ++k)
+        EXPECT_TRUE(approx(a[i][k], b[i][k], 1e-9)) << "node " << i;
+      EXPECT_TRUE(approx(once.membrane_potential(i), in_steps.membrane_potential(i), 1e-9))
+        << "node " << i;
+    }
+}
+
 // The default stimulus elicits exactly one action potential per firing at every resolution (SPEC.md
 // section 5 Decision); quick part: 2..32 points per mm (64 and 128 in shorten_fibre_long_test.cc).
 TEST(ShortenFibre, OneActionPotentialPerFiringCoarse)
