@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# The default simulation of `make run`. Until the coupled simulation lands (issue 7), a single-cell
-# Shorten 2007 fast-twitch twitch: CSV and a plot of vS and A_2.
+# The default simulation of `make run`: the published baseline of SPEC.md section 10 (`musculus run`
+# without a parameter file: the built-in TA template, 30 MUs, d = 2 mm, the step drive, 500 ms).
+# Writes force.csv, firings.csv, the ParaView series, summary.json and run.png (raster + force) into
+# OUTPUT/baseline as it goes; a stopped run continues with `build/musculus run --resume OUTPUT/baseline`.
 set -euo pipefail
 build=${1:-build}
 output=${2:-output}
 mkdir -p "$output"
-"$build/musculus" cell --model shorten-fast --stimulus single --duration 100 --output-interval 0.05 \
-  --output "$output/cell_twitch.csv"
-python=${MUSCULUS_PYTHON:-/usr/bin/python3}  # Debian's, with python3-matplotlib
-"$python" tools/plot_cell.py "$output/cell_twitch.csv" "$output/cell_twitch.png"
-echo "wrote $output/cell_twitch.csv and $output/cell_twitch.png"
+if [ -f "$output/baseline/checkpoint.bin" ] && ! grep -q '"completed": true' "$output/baseline/summary.json" 2>/dev/null; then
+  echo "continuing the stopped run in $output/baseline"
+  "$build/musculus" run --resume "$output/baseline"
+else
+  "$build/musculus" run --output-dir "$output/baseline"
+fi
+echo "outputs in $output/baseline: force.csv, firings.csv, mechanics.pvd, fibres.pvd, summary.json, run.png"

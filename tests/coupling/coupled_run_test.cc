@@ -36,9 +36,13 @@ namespace
     ASSERT_GT(peak, 0.0) << "the force must rise after recruitment";
     for (std::size_t k = 0; k < f.t.size(); ++k)
       {
-        // Before the first firing the state is the resting one: the force equals the resting force.
+        // Before the first firing nothing is activated: the force stays at the resting force. Not
+        // to round-off: the relaxed cell state (SPEC.md section 4) keeps relaxing for tens of
+        // seconds (resting force 0.889/0.820/0.755/0.591 N after 0.1/1/5/20 s of relaxation), so
+        // quick.prm relaxes for 1 s, after which the force drifts by about 7e-5 N/ms (1e-4 of the
+        // peak by the first firing at 5 ms). A firing or an activation leak moves it by >1e-2.
         if (f.t[k] <= first)
-          EXPECT_LT(std::abs(f.above_rest[k]), 1e-6 * peak + 1e-12)
+          EXPECT_LT(std::abs(f.above_rest[k]), 1e-3 * peak)
             << "force changed before any firing, t = " << f.t[k];
         // The two attachments balance (no body force): sum of the reaction vectors ~ 0.
         const auto &r          = f.columns[k];

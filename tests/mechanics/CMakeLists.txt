@@ -1,7 +1,8 @@
 musculus_add_test(test_mechanics
-  SOURCES main.cc material_test.cc material_ad_test.cc solver_test.cc
+  SOURCES material_test.cc material_ad_test.cc solver_test.cc
   LIBS musculus::mechanics
-  LABELS verification quick)
+  LABELS verification quick
+  MPI)
 # No MPI in this test program (gtest_main): an MPI singleton's environment would break the nested mpirun.
 musculus_add_test(test_mechanics_command
   SOURCES command_test.cc
@@ -9,6 +10,7 @@ musculus_add_test(test_mechanics_command
   LABELS regression quick
   PROGRAM)
 musculus_add_test(test_mechanics_convergence
-  SOURCES main.cc convergence_test.cc
+  SOURCES convergence_test.cc
   LIBS musculus::mechanics
-  LABELS verification long)
+  LABELS verification long
+  MPI)
