@@ -16,3 +16,4 @@ endfunction()
 
 musculus_add_benchmark(bench_mechanics SOURCES bench_mechanics.cc LIBS musculus::mechanics musculus::anatomy)
 musculus_add_benchmark(bench_cell SOURCES bench_cell.cc LIBS musculus::cell SIMD)
+musculus_add_benchmark(bench_fiber SOURCES bench_fiber.cc LIBS musculus::fiber SIMD)
