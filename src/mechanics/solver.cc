@@ -165,6 +165,13 @@ namespace musculus::mechanics
       init_attachments();
       solution.reinit(owned, relevant, comm);
       converged.reinit(owned, comm);
+      // Start from the stress-free reference: u = 0 and p = c1 + 2 c2 make S(I) = 0 for the
+      // matrix (SPEC.md section 7), so an unloaded solve has nothing to do and the first Newton
+      // step of a loaded one does not also have to find the pressure scale.
+      for (const auto dof : owned_pressure)
+        converged[dof] = material.constants().c1 + 2.0 * material.constants().c2;
+      converged.compress(VectorOperation::insert);
+      solution = converged;
       residual.reinit(owned, comm);
       full_residual.reinit(owned, comm);
       const double L = std::cbrt(total_volume);
@@ -606,12 +613,17 @@ namespace musculus::mechanics
           // the converged state is updated after every accepted substep, so rescale.
           const double s = (s_end - done) / (1.0 - done);
           apply_load(s);
+          const unsigned int iterations_before = iterations;
           if (newton())
             {
               converged = solution;
               for (std::size_t i = 0; i < active_now.size(); ++i)
                 active_converged[i] = active_now[i];
               done = s_end;
+              // Halvings count per step; an easy step lets the next one be twice as long.
+              halvings = 0;
+              if (iterations - iterations_before <= 4)
+                step = std::min(1.0, 2.0 * step);
               log_line("  load " + std::to_string(done) + " converged, " +
                        std::to_string(history.size()) + " residuals so far");
             }

@@ -263,7 +263,7 @@ namespace
  * stretched fusiform block at activation 0.3 (passive fibre term on; measured C = 35, 48) and for
  * the isometric block at full activation (the stretched end fibres on the descending limb of
  * f_active: Newton needs line search and load halving to get there, but the last load step
- * converges quadratically, C = 1.9, 1.8). If this fails, the tangent is inconsistent with the
+ * converges quadratically, C = 2.2, 2.1). If this fails, the tangent is inconsistent with the
  * residual (linear convergence).
  */
 TEST(MechanicsSolver, NewtonConvergesQuadratically)
