@@ -260,8 +260,8 @@ namespace
 /*
  * Quadratic convergence of Newton with the consistent tangent: near the solution r_{k+1} <= C r_k^2
  * with a constant C, shown on two consecutive steps (see consecutive_quadratic_steps()), for a
- * stretched fusiform block at activation 0.3 (passive fibre term on; measured C = 13, 21, 21) and for
- * the isometric block at full activation (the stretched end fibres on the descending limb of
+ * stretched fusiform block at activation 0.3 (passive fibre term on; measured C = 13, 21, 21) and
+ * for the isometric block at full activation (the stretched end fibres on the descending limb of
  * f_active: Newton needs line search and load halving to get there, but the last load step
  * converges quadratically, C = 2.2, 2.1). If this fails, the tangent is inconsistent with the
  * residual (linear convergence).
