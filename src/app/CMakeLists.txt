@@ -13,7 +13,7 @@ add_library(musculus_app STATIC
 )
 add_library(musculus::app ALIAS musculus_app)
 musculus_setup_target(musculus_app SIMD)
-target_link_libraries(musculus_app musculus::io musculus::cell nlohmann_json::nlohmann_json)
+target_link_libraries(musculus_app musculus::io musculus::cell musculus::cellml nlohmann_json::nlohmann_json)
 target_link_libraries(musculus_app musculus::anatomy)
 target_link_libraries(musculus_app musculus::recruitment)
 target_link_libraries(musculus_app musculus::mechanics)

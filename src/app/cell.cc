@@ -4,6 +4,7 @@
  */
 #include "app/commands.h"
 #include "cell/cell_model.h"
+#include "cell/cellml/cellml_cell_model.h"
 #include "cell/integrators.h"
 #include "io/csv.h"
 #include "io/input_error.h"
@@ -76,7 +77,7 @@ namespace musculus::app
         throw InputError("--output-interval must be a positive number of ms (got " +
                          std::to_string(options.interval) + ")");
 
-      auto model = cell::make_cell_model(options.model);
+      auto model = cell::cellml::make_cell_model_or_cellml(options.model);
       for (const auto &setting : options.settings)
         apply_setting(*model, setting);
       const cell::OwnStimulus stimulus = parse_stimulus(options.stimulus);
@@ -126,6 +127,7 @@ namespace musculus::app
     std::string model_help = "Cell model:";
     for (const auto &name : cell::cell_model_names())
       model_help += " " + name;
+    model_help += ", or a CellML file FILE.cellml";
     command->add_option("--model", options->model, model_help)->capture_default_str();
     command->add_option("--duration", options->duration, "Simulated time (ms)")
       ->capture_default_str();

@@ -294,7 +294,14 @@ namespace musculus::coupling
     start                     = Clock::now();
     const char *type_names[2] = {"slow", "fast"};
     for (unsigned int k = 0; k < 2; ++k)
-      cells[k] = fiber::fibre_cell_model(type_names[k], p.fibres, p.coupling.relaxation_time);
+      {
+        cells[k] = fiber::fibre_cell_model(type_names[k], p.fibres, p.coupling.relaxation_time);
+        if (!cells[k].model->has_crossbridges())
+          throw InputError("Fibres/Cell model " + std::string(type_names[k]) + ": the model '" +
+                           cells[k].model->name() +
+                           "' has no crossbridge states A_1 and A_2, which the coupled run "
+                           "homogenizes into the active stress (SPEC.md section 8)");
+      }
     timers->setup["cell_models_s"] = seconds_since(start);
     start                          = Clock::now();
     io::create_directories(options.output_dir);

@@ -1,5 +1,6 @@
 #include "fiber/fibre_type.h"
 
+#include "cell/cellml/cellml_cell_model.h"
 #include "cell/integrators.h"
 #include "io/input_error.h"
 
@@ -14,23 +15,24 @@ namespace musculus::fiber
                                   const double relaxation_time)
   {
     static std::mutex mutex;
-    static std::map<std::tuple<std::string, double, double>, FibreCellModel> cache;
+    static std::map<std::tuple<std::string, std::string, double, double>, FibreCellModel> cache;
 
     std::string model_name = type;
     double C_m             = 0;
     if (type == "fast")
-      model_name = "shorten-fast", C_m = parameters.C_m_fast;
+      model_name = parameters.cell_model_fast, C_m = parameters.C_m_fast;
     else if (type == "slow")
-      model_name = "shorten-slow", C_m = parameters.C_m_slow;
+      model_name = parameters.cell_model_slow, C_m = parameters.C_m_slow;
 
     const std::lock_guard<std::mutex> lock(mutex);
-    const auto key = std::make_tuple(type, C_m, relaxation_time);
+    const auto key = std::make_tuple(type, model_name, C_m, relaxation_time);
     auto it        = cache.find(key);
     if (it == cache.end())
       {
         FibreCellModel result;
-        result.type                            = type;
-        std::unique_ptr<cell::CellModel> model = cell::make_cell_model(model_name);
+        result.type = type;
+        std::unique_ptr<cell::CellModel> model =
+          cell::cellml::make_cell_model_or_cellml(model_name);
         model->set_own_stimulus(cell::OwnStimulus::none);
         if (C_m > 0)
           with_fibre_capacitance(*model, C_m);

@@ -34,6 +34,19 @@ namespace musculus::fiber
       "50",
       Patterns::Double(0),
       "A_m (1/mm), membrane area per volume (fibre diameter 80 um). SPEC.md section 5.");
+    prm.declare_entry("Cell model fast",
+                      "shorten-fast",
+                      Patterns::Anything(),
+                      "Cell model of fast-twitch fibres: shorten-fast, shorten-slow, "
+                      "hodgkin-huxley, or a CellML 1.0/1.1 file (name ending in .cellml, relative "
+                      "to the working directory), evaluated by the interpreter (slower than the "
+                      "built-in models; explicit steps, so a smaller Cell time step may be "
+                      "needed). Coupled runs need the crossbridge states A_1 and A_2. SPEC.md "
+                      "section 4.");
+    prm.declare_entry("Cell model slow",
+                      "shorten-slow",
+                      Patterns::Anything(),
+                      "Cell model of slow-twitch fibres, as Cell model fast. SPEC.md section 4.");
     prm.declare_entry("Membrane capacitance fast",
                       "0.01",
                       Patterns::Double(0),
@@ -138,6 +151,8 @@ namespace musculus::fiber
     cable.sigma_i     = prm.get_double("Intracellular conductivity");
     cable.sigma_e     = prm.get_double("Extracellular conductivity");
     cable.A_m         = prm.get_double("Surface to volume ratio");
+    cell_model_fast   = prm.get("Cell model fast");
+    cell_model_slow   = prm.get("Cell model slow");
     C_m_fast          = prm.get_double("Membrane capacitance fast");
     C_m_slow          = prm.get_double("Membrane capacitance slow");
     cable.C_m         = C_m_fast;

@@ -95,10 +95,13 @@ namespace musculus::fiber
    */
   struct FibreParameters
   {
-    CableProperties cable;         ///< C_m is the fast-twitch one here; see C_m_fast, C_m_slow
-    double C_m_fast      = 0.01;   ///< uF/mm^2
-    double C_m_slow      = 0.0058; ///< uF/mm^2
-    double points_per_mm = 16;
+    CableProperties cable;    ///< C_m is the fast-twitch one here; see C_m_fast, C_m_slow
+    double C_m_fast = 0.01;   ///< uF/mm^2
+    double C_m_slow = 0.0058; ///< uF/mm^2
+    /// Cell model of each type: a built-in name or a CellML file (.cellml).
+    std::string cell_model_fast = "shorten-fast";
+    std::string cell_model_slow = "shorten-slow";
+    double points_per_mm        = 16;
     StimulusProtocol stimulus;
     NumericalSettings numerics;
 

@@ -199,4 +199,13 @@ namespace musculus::cell::cellml
           a[s] = Batch(0.0);
       }
   }
+
+  std::unique_ptr<CellModel> make_cell_model_or_cellml(const std::string &name_or_file)
+  {
+    const std::string suffix = ".cellml";
+    if (name_or_file.size() > suffix.size() &&
+        name_or_file.compare(name_or_file.size() - suffix.size(), suffix.size(), suffix) == 0)
+      return std::make_unique<CellmlCellModel>(name_or_file);
+    return make_cell_model(name_or_file);
+  }
 } // namespace musculus::cell::cellml
