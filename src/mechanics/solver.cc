@@ -603,9 +603,11 @@ namespace musculus::mechanics
     {
       history.clear();
       iterations = 0;
-      // Ramp from the last converged state to the target in steps, halving a failing step.
+      // Ramp from the last converged state to the target in steps, halving a failing step and
+      // doubling the step after an easy one. Steps never fall below 2^-max_step_halvings of the
+      // whole change, which bounds the work of a solve that cannot succeed.
       double done = 0.0, step = 1.0;
-      unsigned int halvings = 0;
+      const double min_step = std::ldexp(1.0, -int(settings.max_step_halvings));
       while (done < 1.0)
         {
           const double s_end = std::min(1.0, done + step);
@@ -620,8 +622,6 @@ namespace musculus::mechanics
               for (std::size_t i = 0; i < active_now.size(); ++i)
                 active_converged[i] = active_now[i];
               done = s_end;
-              // Halvings count per step; an easy step lets the next one be twice as long.
-              halvings = 0;
               if (iterations - iterations_before <= 4)
                 step = std::min(1.0, 2.0 * step);
               log_line("  load " + std::to_string(done) + " converged, " +
@@ -630,15 +630,15 @@ namespace musculus::mechanics
           else
             {
               solution = converged;
-              if (++halvings > settings.max_step_halvings)
+              if (step <= min_step)
                 {
                   assemble(false); // keep reactions and residuals consistent with the kept state
                   std::ostringstream out;
                   out.precision(3);
                   out << "Newton's method did not converge (SPEC.md section 7): load step from "
                          "fraction "
-                      << done << " to " << s_end << " failed after " << settings.max_step_halvings
-                      << " halvings; scaled residual history:";
+                      << done << " to " << s_end << " failed at the smallest load step (2^-"
+                      << settings.max_step_halvings << "); scaled residual history:";
                   for (const double r : history)
                     out << " " << std::scientific << r;
                   out << " (tolerance " << settings.newton_tolerance

@@ -129,10 +129,10 @@ namespace musculus::mechanics
     /**
      * Solves for the current boundary conditions and activation, starting from the last converged
      * state (warm start) and ramping the change in load steps, halving a step whose Newton
-     * iteration does not converge (at most SolverSettings::max_step_halvings times in a row) and
-     * doubling the next step after one that converged within 4 iterations. Converged when |R_u| <=
-     * tol sigma_ref L^2 and |R_p| <= tol L^3 (L = V^{1/3}). Throws SolverError with the residual
-     * history when a step cannot be completed; the last converged state is then kept.
+     * iteration does not converge and doubling the next step after one that converged within 4
+     * iterations; steps stay >= 2^-SolverSettings::max_step_halvings of the whole change. Converged
+     * when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3 (L = V^{1/3}). Throws SolverError with
+     * the residual history when a step cannot be completed; the last converged state is then kept.
      */
     void solve();
 
