@@ -9,8 +9,9 @@ musculus_add_test(test_mechanics_command
   LIBS musculus::mechanics
   LABELS regression quick
   PROGRAM)
+# About 10 s since the load steps grow again after easy ones (was 10 min).
 musculus_add_test(test_mechanics_convergence
   SOURCES convergence_test.cc
   LIBS musculus::mechanics
-  LABELS verification long
+  LABELS verification quick
   MPI)
