@@ -91,8 +91,7 @@ static void BM_FastVsReference(benchmark::State &state)
     }
 }
 BENCHMARK(BM_FastVsReference)
-  ->Args({8, 10})
-  ->Args({32, 20})
+  ->Args({8, 10}) // {32, 20}, the fibre of the long test, takes 20 min of CPU for the reference
   ->Iterations(1)
   ->UseManualTime()
   ->Unit(benchmark::kSecond);

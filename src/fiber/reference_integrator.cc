@@ -233,9 +233,17 @@ namespace musculus::fiber
     current              = &fibre;
     const unsigned int n = fibre.n, ns = fibre.ns, iv = fibre.v_index;
     double *data = N_VGetArrayPointer(u);
+    // CVODE's history can be kept if this call continues the last one: same time, same state
+    // (nobody changed the fibre in between), same stimulus. Restarting BDF at every call made the
+    // path about 9 times slower when advanced in 0.05 ms increments.
+    bool continues = fibre.t == t_history;
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int s = 0; s < ns; ++s)
-        data[std::size_t(i) * ns + s] = fibre.y[std::size_t(s) * fibre.n_padded + i];
+        {
+          const double value            = fibre.y[std::size_t(s) * fibre.n_padded + i];
+          continues                     = continues && data[std::size_t(i) * ns + s] == value;
+          data[std::size_t(i) * ns + s] = value;
+        }
 
     const double dt_sample = fibre.fibre_spec.numerics.time_step;
     const double threshold = fibre.fibre_spec.numerics.upstroke_threshold;
@@ -246,11 +254,16 @@ namespace musculus::fiber
         while (t < t_end - 1e-12)
           {
             // One interval without a stimulus edge: the right-hand side is smooth in it.
-            const double edge = std::min(t_end, fibre.next_stimulus_edge(t));
-            i_stim            = fibre.stimulus_on(0.5 * (t + edge))
-                                  ? fibre.fibre_spec.stimulus.current * mm2_per_cm2
-                                  : 0.0;
-            reinit(t);
+            const double edge       = std::min(t_end, fibre.next_stimulus_edge(t));
+            const double i_stim_new = fibre.stimulus_on(0.5 * (t + edge))
+                                        ? fibre.fibre_spec.stimulus.current * mm2_per_cm2
+                                        : 0.0;
+            if (!(continues && i_stim_new == i_stim))
+              {
+                i_stim = i_stim_new;
+                reinit(t);
+              }
+            continues = false;
             check(CVodeSetStopTime(cvode, edge), "CVodeSetStopTime");
             while (t < edge - 1e-12)
               {
@@ -280,12 +293,14 @@ namespace musculus::fiber
     catch (...)
       {
         N_VDestroy(dky);
+        t_history = -1;
         throw;
       }
     N_VDestroy(dky);
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int s = 0; s < ns; ++s)
         fibre.y[std::size_t(s) * fibre.n_padded + i] = data[std::size_t(i) * ns + s];
-    fibre.t = t;
+    fibre.t   = t;
+    t_history = t;
   }
 } // namespace musculus::fiber

@@ -57,8 +57,9 @@ namespace musculus::fiber
     SUNMatrix matrix       = nullptr;
     SUNLinearSolver solver = nullptr;
     void *cvode            = nullptr;
-    double i_stim          = 0;         // stimulus current (uA/cm^2) of the current interval
-    std::vector<double> v, z;           // membrane potential and M^{-1} K V
+    double i_stim          = 0;  // stimulus current (uA/cm^2) of the current interval
+    double t_history       = -1; // time up to which CVODE's history belongs to the fibre's state
+    std::vector<double> v, z;    // membrane potential and M^{-1} K V
     SUNMatrix p_matrix       = nullptr; // the preconditioner's band matrix and its LU
     SUNLinearSolver p_solver = nullptr;
     N_Vector p_rhs           = nullptr;
