@@ -12,9 +12,10 @@ namespace musculus
       "Random seed",
       "1",
       dealii::Patterns::Integer(0),
-      "Seed of the one random generator behind every random choice (MU territories, "
-      "firing-time variability); the same seed and inputs give the same outputs. "
-      "SPEC.md section 3.");
+      "The one seed behind every random choice: the MU territories and each MU's "
+      "firing-time variability draw from their own streams derived from it "
+      "(src/anatomy/random_seed.h), so the same seed and inputs give the same outputs "
+      "whatever the number of threads or processes. SPEC.md sections 3 and 6.");
     prm.declare_entry(
       "Threads",
       "0",
