@@ -49,7 +49,7 @@ TEST(ShortenFibreLong, FastAgreesWithReference32mm)
   expect_paths_agree(32, 16, 20);
 }
 
-// The same comparison on an 8 mm fibre for 8 ms (probes at 1, 2 and 3 mm), about 2 min of CPU.
+// The same comparison on an 8 mm fibre for 8 ms (probes at 1, 2 and 3 mm), about 40 s.
 // Measured: CV -0.11 %, upstroke shifts 1.8e-3, 1.3e-3, 7e-4 ms, max |dV| 0.71, 0.43, 0.20 mV,
 // A_2 2.1e-4, 1.3e-4, 5.9e-5 of its peak (the probe at 1 mm is 1 mm from the fibre's end).
 TEST(ShortenFibreLong, FastAgreesWithReference8mm)
