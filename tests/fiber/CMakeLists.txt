@@ -25,8 +25,3 @@ musculus_add_test(test_fiber_cellml
   LIBS musculus::fiber
   LABELS verification quick
   SIMD)
-musculus_add_test(test_fiber_cellml
-  SOURCES cellml_fibre_test.cc
-  LIBS musculus::fiber
-  LABELS verification quick
-  SIMD)
