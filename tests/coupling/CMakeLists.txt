@@ -2,13 +2,13 @@ musculus_add_test(test_coupling
   SOURCES homogenization_test.cc representative_fibres_test.cc smoothness_test.cc
   LIBS musculus::coupling
   LABELS unit quick)
-# The coupled-run tests were written at the end of the first session and not yet run to completion
-# (known: a small force drift before the first firing, see issue 7): labelled long until verified.
+# The short coupled run of scenarios/quick.prm (about 15 s per run; the binary runs it twice).
 musculus_add_test(test_coupled_run
   SOURCES coupled_run_test.cc
   LIBS musculus::coupling nlohmann_json::nlohmann_json
-  LABELS verification long
+  LABELS verification quick
   PROGRAM)
+# Every fibre of an MU against its representative: about 4 minutes.
 musculus_add_test(test_representative_vs_every_fibre
   SOURCES representative_vs_every_fibre_test.cc
   LIBS musculus::coupling
