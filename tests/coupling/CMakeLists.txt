@@ -8,11 +8,11 @@ musculus_add_test(test_coupled_run
   LIBS musculus::coupling nlohmann_json::nlohmann_json
   LABELS verification quick
   PROGRAM)
-# Every fibre of an MU against its representative: about 4 minutes.
+# Every fibre of an MU against its representative: about 12 s.
 musculus_add_test(test_representative_vs_every_fibre
   SOURCES representative_vs_every_fibre_test.cc
   LIBS musculus::coupling
-  LABELS verification long
+  LABELS verification quick
   SIMD MPI)
 musculus_add_test(test_coupled_run_ta_mesh
   SOURCES ta_mesh_run_test.cc
