@@ -1,5 +1,6 @@
 // The main() of test programs that use MPI-based solvers (PETSc/MUMPS in the mechanics): MPI (and
-// PETSc) initialized around the tests, in place of gtest_main. Selected by musculus_add_test(... MPI).
+// PETSc) initialized around the tests, in place of gtest_main. Selected by musculus_add_test(...
+// MPI).
 #include <deal.II/base/mpi.h>
 
 #include <gtest/gtest.h>

@@ -82,7 +82,8 @@ TEST(ParameterFile, CommittedDefaultFileIsCurrent)
   const std::string path    = std::string(MUSCULUS_SOURCE_DIR) + "/scenarios/default.prm";
   std::ifstream in(path);
   ASSERT_TRUE(in) << path << " is missing";
-  const std::string committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string committed((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
   EXPECT_EQ(committed, printed) << path
                                 << " differs from print-parameters: regenerate it with "
                                    "build/musculus print-parameters > scenarios/default.prm";
