@@ -15,6 +15,21 @@
 
 namespace musculus::anatomy
 {
+  CompartmentRoles compartment_roles(const MuscleMesh &mesh)
+  {
+    CompartmentRoles roles;
+    for (unsigned int c = 0; c < mesh.compartment_names.size(); ++c)
+      {
+        std::string name = mesh.compartment_names[c];
+        std::transform(name.begin(), name.end(), name.begin(), ::tolower);
+        if (name.find("deep") != std::string::npos)
+          roles.deep = c;
+        else if (name.find("superficial") != std::string::npos)
+          roles.superficial = c;
+      }
+    return roles;
+  }
+
   double uniform_01(RandomGenerator &rng)
   {
     return static_cast<double>(rng() >> 11) * 0x1.0p-53;

@@ -2,6 +2,7 @@
 
 #include "anatomy/fibres.h"
 #include "anatomy/motor_unit_parameters.h"
+#include "anatomy/muscle_mesh.h"
 
 #include <deal.II/base/point.h>
 
@@ -79,6 +80,12 @@ namespace musculus::anatomy
     std::optional<unsigned int> deep;
     std::optional<unsigned int> superficial;
   };
+
+  /**
+   * The roles from the compartment names of @p mesh (case-insensitive): a name containing "deep" is
+   * the deep compartment, one containing "superficial" the superficial one.
+   */
+  CompartmentRoles compartment_roles(const MuscleMesh &mesh);
 
   /// The weighting centres W^s and W^f actually used; an empty one means uniform territory centres.
   struct WeightingCentres

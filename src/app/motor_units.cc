@@ -39,22 +39,6 @@ namespace musculus::app
     };
 
 
-    /// Which compartments are deep and superficial, from the mesh's compartment names.
-    anatomy::CompartmentRoles compartment_roles(const anatomy::MuscleMesh &mesh)
-    {
-      anatomy::CompartmentRoles roles;
-      for (unsigned int c = 0; c < mesh.compartment_names.size(); ++c)
-        {
-          std::string name = mesh.compartment_names[c];
-          std::transform(name.begin(), name.end(), name.begin(), ::tolower);
-          if (name.find("deep") != std::string::npos)
-            roles.deep = c;
-          else if (name.find("superficial") != std::string::npos)
-            roles.superficial = c;
-        }
-      return roles;
-    }
-
     nlohmann::json point_or_null(const std::optional<dealii::Point<3>> &p)
     {
       if (!p)
@@ -85,7 +69,7 @@ namespace musculus::app
       wall_time["fibres_s"] = seconds_since(start);
 
       start                                 = clock::now();
-      const anatomy::CompartmentRoles roles = compartment_roles(mesh);
+      const anatomy::CompartmentRoles roles = anatomy::compartment_roles(mesh);
       const anatomy::MotorUnitPool pool =
         anatomy::build_motor_unit_pool(fibres, all.motor_units, roles, all.general.random_seed);
       anatomy::assign_motor_units(pool, fibres);

@@ -60,22 +60,6 @@ namespace musculus::coupling
       return static_cast<unsigned long>(std::round(ratio));
     }
 
-    /// Compartment roles from the mesh's compartment names (as `musculus motor-units` does).
-    anatomy::CompartmentRoles compartment_roles(const anatomy::MuscleMesh &mesh)
-    {
-      anatomy::CompartmentRoles roles;
-      for (unsigned int c = 0; c < mesh.compartment_names.size(); ++c)
-        {
-          std::string name = mesh.compartment_names[c];
-          std::transform(name.begin(), name.end(), name.begin(), ::tolower);
-          if (name.find("deep") != std::string::npos)
-            roles.deep = c;
-          else if (name.find("superficial") != std::string::npos)
-            roles.superficial = c;
-        }
-      return roles;
-    }
-
     /// Linear interpolation of node values (evenly spaced over [0, length]) at position x.
     double interpolate(const std::vector<double> &values, const double length, const double x)
     {
@@ -266,7 +250,7 @@ namespace musculus::coupling
         start   = Clock::now();
         mu_pool = anatomy::build_motor_unit_pool(fibres,
                                                  p.motor_units,
-                                                 compartment_roles(muscle),
+                                                 anatomy::compartment_roles(muscle),
                                                  p.random_seed);
         anatomy::assign_motor_units(mu_pool, fibres);
       }
