@@ -225,7 +225,14 @@ namespace musculus::coupling
     start = Clock::now();
     if (!p.anatomy.fibre_file.empty())
       {
-        fibres                    = anatomy::read_exgrid(p.anatomy.fibre_file, muscle);
+        try
+          {
+            fibres = anatomy::read_exgrid(p.anatomy.fibre_file, muscle);
+          }
+        catch (const InputError &e)
+          {
+            throw InputError(std::string("Anatomy/Fibre file: ") + e.what());
+          }
         timers->setup["fibres_s"] = seconds_since(start);
         start                     = Clock::now();
         mu_pool = anatomy::motor_unit_pool_of_given_fibres(fibres, p.anatomy.fibre_file);

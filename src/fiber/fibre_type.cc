@@ -31,8 +31,17 @@ namespace musculus::fiber
       {
         FibreCellModel result;
         result.type = type;
-        std::unique_ptr<cell::CellModel> model =
-          cell::cellml::make_cell_model_or_cellml(model_name);
+        std::unique_ptr<cell::CellModel> model;
+        try
+          {
+            model = cell::cellml::make_cell_model_or_cellml(model_name);
+          }
+        catch (const InputError &e)
+          {
+            if (type != "fast" && type != "slow")
+              throw;
+            throw InputError("Fibres/Cell model " + type + ": " + e.what());
+          }
         model->set_own_stimulus(cell::OwnStimulus::none);
         if (C_m > 0)
           with_fibre_capacitance(*model, C_m);
