@@ -166,20 +166,14 @@ namespace musculus::app
           solver.solve(); // a SolverError leaves force.csv and the .pvd with every completed step
           const auto f = solver.attachment_forces();
           if (root)
-            csv->write_row({t,
-                            f[0].along_line,
-                            f[0].along_line - rest_force,
-                            f[1].along_line,
-                            f[0].magnitude,
-                            f[1].magnitude,
-                            f[0].vector[0],
-                            f[0].vector[1],
-                            f[0].vector[2],
-                            f[1].vector[0],
-                            f[1].vector[1],
-                            f[1].vector[2],
-                            a,
-                            double(solver.n_newton_iterations())});
+            {
+              std::vector<double> row{t};
+              for (const double x : mechanics::force_row_values(f, rest_force))
+                row.push_back(x);
+              row.push_back(a);
+              row.push_back(double(solver.n_newton_iterations()));
+              csv->write_row(row);
+            }
           pvd.emplace_back(t, solver.write_vtu(dir, "mechanics", step));
           if (root)
             {

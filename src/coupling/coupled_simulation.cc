@@ -534,19 +534,10 @@ namespace musculus::coupling
   void CoupledSimulation::write_force_row()
   {
     const double E = drive ? drive->value(t) : std::nan("");
-    std::vector<double> row{t,
-                            force[0].along_line,
-                            force[0].along_line - rest_force,
-                            force[1].along_line,
-                            force[0].magnitude,
-                            force[1].magnitude,
-                            force[0].vector[0],
-                            force[0].vector[1],
-                            force[0].vector[2],
-                            force[1].vector[0],
-                            force[1].vector[1],
-                            force[1].vector[2],
-                            E};
+    std::vector<double> row{t};
+    for (const double x : mechanics::force_row_values(force, rest_force))
+      row.push_back(x);
+    row.push_back(E);
     force_file << std::setprecision(10);
     for (std::size_t i = 0; i < row.size(); ++i)
       force_file << (i ? "," : "") << row[i];

@@ -75,6 +75,27 @@ namespace musculus::mechanics
   };
 
   /**
+   * The force columns of a force.csv row after the time: the first attachment's force along the
+   * line of action, that minus @p rest_force, the second attachment's, both magnitudes, then the
+   * first and the second reaction vector (x, y, z) — 11 values (N).
+   */
+  inline std::vector<double> force_row_values(const std::array<AttachmentForce, 2> &f,
+                                              const double rest_force)
+  {
+    return {f[0].along_line,
+            f[0].along_line - rest_force,
+            f[1].along_line,
+            f[0].magnitude,
+            f[1].magnitude,
+            f[0].vector[0],
+            f[0].vector[1],
+            f[0].vector[2],
+            f[1].vector[0],
+            f[1].vector[1],
+            f[1].vector[2]};
+  }
+
+  /**
    * Quasi-static incompressible finite elasticity of the muscle (SPEC.md section 7): total
    * Lagrangian, Taylor-Hood Q2-Q1 (displacement u, continuous pressure p) on the muscle mesh with
    * its exact tri-quadratic geometry (a degree-2 MappingQCache evaluated from the elements' 27
