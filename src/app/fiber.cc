@@ -129,6 +129,15 @@ namespace musculus::app
                 << (prm.numerics.method == fiber::TimeMethod::reference ? "reference (CVODE)"
                                                                         : "fast (splitting)")
                 << ", " << wall << " s\n";
+      if (prm.numerics.method == fiber::TimeMethod::fast)
+        {
+          const fiber::FibreStatistics &st = fibre.statistics();
+          const double node_steps          = double(st.steps) * fibre.n_nodes();
+          std::cout << "work: " << st.steps << " splitting steps, " << st.cell_node_steps
+                    << " cell node-steps, latent blocks "
+                    << (node_steps > 0 ? 100.0 * st.latent_node_steps / node_steps : 0.0)
+                    << " % of node-steps\n";
+        }
       for (const auto &w : fiber::check_firings(fibre))
         std::cerr << "musculus fiber: warning: " << w << "\n";
       for (unsigned int k = 0; k < fibre.firing_times().size(); ++k)

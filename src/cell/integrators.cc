@@ -314,6 +314,32 @@ namespace musculus::cell
     fast_step(model, ws, t, dt, n_nodes, stride, states, i_app, scheme);
   }
 
+  struct FastStepper::Workspace : StepWorkspace
+  {
+    using StepWorkspace::StepWorkspace;
+  };
+
+  FastStepper::FastStepper(const CellModel &model)
+      : workspace(std::make_unique<Workspace>(model))
+  {
+  }
+
+  FastStepper::~FastStepper()                                  = default;
+  FastStepper::FastStepper(FastStepper &&) noexcept            = default;
+  FastStepper &FastStepper::operator=(FastStepper &&) noexcept = default;
+
+  void FastStepper::step(const CellModel &model,
+                         const double t,
+                         const double dt,
+                         const std::size_t n_nodes,
+                         const std::size_t stride,
+                         double *states,
+                         const double *i_app,
+                         const FastScheme scheme)
+  {
+    fast_step(model, *workspace, t, dt, n_nodes, stride, states, i_app, scheme);
+  }
+
   // ---- RushLarsenIntegrator
   // --------------------------------------------------------------------------
 

@@ -45,10 +45,10 @@ namespace musculus::cell
    */
   constexpr FastScheme default_fast_scheme = FastScheme::rush_larsen_heun;
   /**
-   * Default step of the fast scheme (ms): half the fibres' default splitting step (0.005 ms), so
-   * that each Strang half step is one cell step. With the stiff Ca2+ exchanges on linearly implicit
-   * chains, no step bound of the explicit part is near it (the stiffest explicit states, Mg1 at
-   * 190/ms and the membrane during the upstroke, limit Heun at about 1e-2 ms). Against CVODE on a
+   * Default step of the fast scheme for single cells (ms; fibres use Fibres/Cell time step,
+   * 5e-3 ms). With the stiff Ca2+ and Mg2+ exchanges on linearly implicit chains, no step bound of
+   * the explicit part is near it (the stiffest explicit mode, Ca2+ diffusion V_1 -> V_2 with ATP
+   * binding at about 110/ms, limits Heun at about 0.018 ms). Against CVODE on a
    * 100 ms twitch (published stimulus 150 uA/cm^2 for 0.5 ms): max |vS - vS_ref| 0.057 mV (fast) /
    * 0.014 mV (slow), peak A_2 within 1.6e-4 (fast) / 1.3e-4 (slow) relative, observed order 2.
    * Before the chains, explicit Ca2+ states made the scheme unstable above 5e-4 ms.
@@ -78,6 +78,35 @@ namespace musculus::cell
                  double *states,
                  const double *i_app,
                  FastScheme scheme = default_fast_scheme);
+
+  /**
+   * fast_step() with its scratch kept between calls, for callers that step often (a fibre takes
+   * thousands of steps per ms, in blocks of a few batches: allocating the scratch per call cost
+   * 10 % of the step). One per fibre or per thread: not thread-safe. The model given to step()
+   * must have the states and stiff chains of the one given to the constructor.
+   */
+  class FastStepper
+  {
+  public:
+    explicit FastStepper(const CellModel &model);
+    ~FastStepper();
+    FastStepper(FastStepper &&) noexcept;
+    FastStepper &operator=(FastStepper &&) noexcept;
+
+    /// As fast_step().
+    void step(const CellModel &model,
+              double t,
+              double dt,
+              std::size_t n_nodes,
+              std::size_t stride,
+              double *states,
+              const double *i_app,
+              FastScheme scheme = default_fast_scheme);
+
+  private:
+    struct Workspace;
+    std::unique_ptr<Workspace> workspace;
+  };
 
   /// Tolerances and limits of CVODE.
   struct CvodeOptions

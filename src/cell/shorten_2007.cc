@@ -365,7 +365,11 @@ namespace musculus::cell
     a[St::Ca_SR2]           = Number(-prm.tau_SR_R / V_SR2);
     a[St::Ca_2]             = -binding_2;
     a[St::Ca_ATP2]          = Number(-prm.k_CATP_off);
-    Number *link            = a + St::n_states;
+    // Mg2+ diffusion between V_1 and V_2 (tau_Mg / V_1 = 183/ms, the fastest explicit mode left:
+    // Heun's step would be bounded by 2 / 186 ms).
+    a[St::Mg1]   = Number(-prm.tau_Mg / V_1);
+    a[St::Mg2]   = Number(-prm.tau_Mg / V_2);
+    Number *link = a + St::n_states;
     // Chain Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2: J(c_j, c_j+1), J(c_j+1, c_j) for each link.
     link[0] = binding_1;
     link[1] = Number(prm.k_CATP_off);
@@ -376,6 +380,9 @@ namespace musculus::cell
     // Chain Ca_2 - Ca_ATP2.
     link[6] = Number(prm.k_CATP_off);
     link[7] = binding_2;
+    // Chain Mg1 - Mg2.
+    link[8] = Number(prm.tau_Mg / V_1);
+    link[9] = Number(prm.tau_Mg / V_2);
   }
 
   template void shorten_2007_rhs<double>(const ShortenParameters &,
@@ -403,7 +410,9 @@ namespace musculus::cell
   std::vector<std::vector<unsigned int>> shorten_stiff_chains()
   {
     using St = ShortenState;
-    return {{St::Ca_ATP1, St::Ca_1, St::Ca_SR1, St::Ca_SR2}, {St::Ca_2, St::Ca_ATP2}};
+    return {{St::Ca_ATP1, St::Ca_1, St::Ca_SR1, St::Ca_SR2},
+            {St::Ca_2, St::Ca_ATP2},
+            {St::Mg1, St::Mg2}};
   }
 
   ShortenParameters ShortenParameters::fast_twitch()

@@ -243,7 +243,7 @@ namespace musculus::cell
    * @param[in]  i_app  applied current (uA/cm^2, depolarizing when positive): it takes the place of
    * the CellML's stimulus I_HH in \f$ I_{ionic,s} = \dots - I_{HH} \f$
    * @param[out] dydt   dy/dt, 56 values (per ms)
-   * @param[out] a      if not null (n_states + 8 entries): for the states of
+   * @param[out] a      if not null (n_states + 10 entries): for the states of
    *                    shorten_rush_larsen_states(), the coefficient \f$ a_s = \partial f_s /
    *                    \partial y_s \f$ (f_s is affine in y_s for these states); for the states of
    *                    shorten_stiff_chains(), the diagonal of the chains' stiff Jacobian; 0 for
@@ -263,7 +263,7 @@ namespace musculus::cell
    * The stiff chains of Shorten 2007 (CellModel::stiff_chains): Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2
    * (ATP binding k_CATP_on ATP1 = 120/ms; RyR release and leak between V_1 and the terminal
    * cisterna V_SR1 = 4.3e-4 um^3, up to 1e5/ms during release; SR diffusion tau_SR_R / V_SR1 =
-   * 1745/ms) and Ca_2 - Ca_ATP2 (ATP binding).
+   * 1745/ms), Ca_2 - Ca_ATP2 (ATP binding) and Mg1 - Mg2 (Mg2+ diffusion, tau_Mg / V_1 = 183/ms).
    */
   std::vector<std::vector<unsigned int>> shorten_stiff_chains();
 

@@ -92,12 +92,41 @@ namespace musculus::fiber
     if (*std::max_element(w.begin(), w.end()) == 0)
       stimulus_weight[static_cast<unsigned int>(std::round(midpoint() / spacing()))] = 1;
     cell_scheme = cell::fast_scheme_from_string(fibre_spec.numerics.cell_scheme);
+    stepper     = std::make_unique<cell::FastStepper>(*cell_model);
     i_app.assign(n_padded, 0.0);
     detectors.resize(n);
     ap_count.assign(n, 0);
     ap_armed.assign(n, 1);
     v_old.resize(n_padded);
     work.resize(n_padded);
+    // Blocks mirror each other about the midpoint (a central block, then block_size nodes
+    // outwards), so that latent blocks keep the propagation symmetric.
+    const unsigned int half = n / 2;
+    if (n <= 2 * block_size)
+      block_begin = {0, n};
+    else
+      {
+        const unsigned int centre_begin = half - block_size / 2,
+                           centre_end   = n - half + block_size / 2;
+        for (unsigned int b = centre_begin; b > 0; b = b > block_size ? b - block_size : 0)
+          block_begin.push_back(b);
+        block_begin.push_back(0);
+        std::reverse(block_begin.begin(), block_begin.end());
+        for (unsigned int e = centre_end; e < n; e += block_size)
+          block_begin.push_back(e);
+        block_begin.push_back(n);
+      }
+    n_blocks = static_cast<unsigned int>(block_begin.size()) - 1;
+    // The relaxed initial state is at rest: every block starts latent (the first step's change of
+    // V wakes any that is not).
+    block_latent.assign(n_blocks, multirate());
+    block_stimulated.assign(n_blocks, 0);
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
+        if (stimulus_weight[i] != 0)
+          block_stimulated[b] = 1;
+    block_pending.assign(n_blocks, 0.0);
+    block_span.assign(n_blocks, 0.0);
   }
 
   Fibre::~Fibre()                            = default;
@@ -256,6 +285,7 @@ namespace musculus::fiber
   void Fibre::advance_uniform(const double t_end)
   {
     const double dt = fibre_spec.numerics.rest_time_step;
+    std::fill(i_app.begin(), i_app.end(), 0.0);
     double h = 0, V_before = 0;
     while (t < t_end - 1e-12)
       {
@@ -263,10 +293,9 @@ namespace musculus::fiber
         V_before = state(v_index)[0];
         // One batch holds node 0 (and seven copies): the cost of one SIMD cell step for the whole
         // fibre.
-        const unsigned int n_saved = n;
-        n                          = 1;
-        cell_step(t, h, false);
-        n = n_saved;
+        // As a latent block steps (see cell_step), so that a fibre at rest advances the same way
+        // here and in advance_fast().
+        react(0, 1, t, h, multirate() ? dt : fibre_spec.numerics.cell_time_step);
         t += h;
         ++stats.steps;
         ++stats.uniform_steps;
@@ -292,8 +321,15 @@ namespace musculus::fiber
         const double edge    = next_stimulus_edge(t);
         const bool quiescent = !stimulus_on(t) && last_max_slope < num.rest_threshold &&
                                edge >= t + num.rest_time_step && num.rest_time_step > num.time_step;
-        double h = quiescent ? num.rest_time_step : num.time_step;
-        h        = std::min({h, t_end - t, edge - t});
+        double h = num.time_step;
+        if (quiescent)
+          {
+            // On the grid k Rest time step, as the latent blocks' catch-up times: increments
+            // ending on it then equal one call.
+            const double H = num.rest_time_step;
+            h              = (std::floor(t / H + 1e-6) + 1) * H - t;
+          }
+        h = std::min({h, t_end - t, edge - t});
         // Avoid a sliver step just before an edge or the end: stretch the step to reach it.
         const double limit = std::min(edge, t_end);
         if (limit - (t + h) < 1e-3 * h)
@@ -302,6 +338,7 @@ namespace musculus::fiber
         if (stim)
           uniform = false;
         std::copy(V, V + n, v_old.begin());
+        std::fill(block_span.begin(), block_span.end(), 0.0);
         if (num.splitting == Splitting::strang)
           {
             cell_step(t, 0.5 * h, stim);
@@ -313,7 +350,6 @@ namespace musculus::fiber
             cell_step(t, h, stim);
             diffusion_step(h);
           }
-        double max_slope = 0;
         for (unsigned int i = 0; i < n; ++i)
           {
             const double slope = (V[i] - v_old[i]) / h;
@@ -321,16 +357,86 @@ namespace musculus::fiber
               throw SolverError("membrane potential is not finite at node " + std::to_string(i) +
                                 " (x = " + number(position(i)) + " mm) at t = " + number(t + h) +
                                 " ms; reduce Fibres/Time step");
-            max_slope = std::max(max_slope, std::abs(slope));
             detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
           }
-        last_max_slope = max_slope;
+        classify_blocks(h);
         count_action_potentials();
         t += h;
         ++stats.steps;
         if (quiescent)
           ++stats.rest_steps;
       }
+    // The state at t_end is complete: no block keeps reaction time for later. (Ends on the grid of
+    // Rest time step, such as coupling steps, have nothing left here, so advancing in increments
+    // equals one call.)
+    catch_up_all();
+  }
+
+  bool Fibre::multirate() const
+  {
+    const NumericalSettings &num = fibre_spec.numerics;
+    return num.rest_time_step > num.time_step * (1 + 1e-9);
+  }
+
+  void Fibre::classify_blocks(const double h)
+  {
+    const double *V = state(v_index);
+    const bool mr   = multirate();
+    double max_rate = 0;
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      {
+        const unsigned int begin = block_begin[b], end = block_begin[b + 1];
+        double change = 0;
+        for (unsigned int i = begin; i < end; ++i)
+          change = std::max(change, std::abs(V[i] - v_old[i]));
+        // A latent block's V changed by the diffusion of this step plus, if it caught up, the
+        // reaction of block_span: divide by the longer of the two.
+        const double rate = change / std::max(h, block_span[b]);
+        max_rate          = std::max(max_rate, rate);
+        block_latent[b]   = mr && rate < fibre_spec.numerics.rest_threshold;
+        if (block_latent[b])
+          stats.latent_node_steps += end - begin;
+      }
+    last_max_slope = max_rate;
+  }
+
+  void Fibre::react(const unsigned int begin,
+                    const unsigned int end,
+                    const double time,
+                    const double dt,
+                    const double max_dt)
+  {
+    const unsigned int k = std::max(1u, static_cast<unsigned int>(std::ceil(dt / max_dt - 1e-9)));
+    const double h       = dt / k;
+    for (unsigned int sub = 0; sub < k; ++sub)
+      stepper->step(*cell_model,
+                    time + sub * h,
+                    h,
+                    end - begin,
+                    n_padded,
+                    y.data() + begin,
+                    i_app.data() + begin,
+                    cell_scheme);
+    stats.cell_node_steps += static_cast<unsigned long long>(end - begin) * k;
+  }
+
+  void Fibre::catch_up(const unsigned int b, const double t_end)
+  {
+    const double pending = block_pending[b];
+    if (pending <= 0)
+      return;
+    const unsigned int begin = block_begin[b], end = block_begin[b + 1];
+    // Latent blocks carry no stimulus (cell_step wakes stimulated blocks first).
+    std::fill(i_app.begin() + begin, i_app.begin() + end, 0.0);
+    react(begin, end, t_end - pending, pending, fibre_spec.numerics.rest_time_step);
+    block_span[b] += pending;
+    block_pending[b] = 0;
+  }
+
+  void Fibre::catch_up_all()
+  {
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      catch_up(b, t);
   }
 
   void Fibre::count_action_potentials()
@@ -348,18 +454,38 @@ namespace musculus::fiber
 
   void Fibre::cell_step(const double time, const double dt, const bool stimulus)
   {
-    const double max_dt  = fibre_spec.numerics.cell_time_step;
-    const unsigned int k = std::max(1u, static_cast<unsigned int>(std::ceil(dt / max_dt - 1e-9)));
-    const double h       = dt / k;
+    const NumericalSettings &num = fibre_spec.numerics;
     // The stimulus in the cell's units: uA/mm^2 -> uA/cm^2 (SPEC.md section 4: convert in one
     // place).
     const double i_stim = stimulus ? fibre_spec.stimulus.current * mm2_per_cm2 : 0.0;
-    for (unsigned int i = 0; i < n; ++i)
-      i_app[i] = i_stim * stimulus_weight[i];
-    for (unsigned int sub = 0; sub < k; ++sub)
-      cell::fast_step(
-        *cell_model, time + sub * h, h, n, n_padded, y.data(), i_app.data(), cell_scheme);
-    stats.cell_node_steps += static_cast<unsigned long long>(n) * k;
+    if (!multirate())
+      {
+        for (unsigned int i = 0; i < n; ++i)
+          i_app[i] = i_stim * stimulus_weight[i];
+        react(0, n, time, dt, num.cell_time_step);
+        return;
+      }
+    const double H   = num.rest_time_step;
+    const double end = time + dt;
+    // Catch-up times lie on the grid k H (so that increments ending on it equal one call), or
+    // after H of accumulated time when stimulus edges moved the steps off the grid.
+    const bool on_grid = std::abs(end / H - std::round(end / H)) < 1e-6;
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      {
+        const unsigned int begin = block_begin[b], stop = block_begin[b + 1];
+        if (block_latent[b] && !(stimulus && block_stimulated[b]))
+          {
+            block_pending[b] += dt;
+            if (on_grid || block_pending[b] >= H * (1 - 1e-6))
+              catch_up(b, end);
+            continue;
+          }
+        catch_up(b, time); // a block that has just woken up
+        for (unsigned int i = begin; i < stop; ++i)
+          i_app[i] = i_stim * stimulus_weight[i];
+        react(begin, stop, time, dt, num.cell_time_step);
+        block_span[b] += dt;
+      }
   }
 
   void Fibre::diffusion_step(const double dt)
@@ -387,6 +513,8 @@ namespace musculus::fiber
       d.save(out);
     out.write(reinterpret_cast<const char *>(ap_count.data()), n * sizeof(unsigned int));
     out.write(reinterpret_cast<const char *>(ap_armed.data()), n);
+    out.write(reinterpret_cast<const char *>(block_latent.data()), n_blocks);
+    out.write(reinterpret_cast<const char *>(block_pending.data()), n_blocks * sizeof(double));
   }
 
   void Fibre::load(std::istream &in)
@@ -411,6 +539,8 @@ namespace musculus::fiber
       d.load(in);
     in.read(reinterpret_cast<char *>(ap_count.data()), n * sizeof(unsigned int));
     in.read(reinterpret_cast<char *>(ap_armed.data()), n);
+    in.read(reinterpret_cast<char *>(block_latent.data()), n_blocks);
+    in.read(reinterpret_cast<char *>(block_pending.data()), n_blocks * sizeof(double));
     if (!in)
       throw InputError("fibre checkpoint is truncated");
     reference.reset();

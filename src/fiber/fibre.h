@@ -36,6 +36,7 @@ namespace musculus::fiber
     unsigned long long steps           = 0; ///< splitting steps (fast) or samples (reference)
     unsigned long long rest_steps      = 0; ///< steps taken with the rest time step
     unsigned long long uniform_steps = 0; ///< steps taken on one cell because the fibre was uniform
+    unsigned long long latent_node_steps = 0; ///< node x splitting-step count of latent blocks
   };
 
   /**
@@ -135,8 +136,22 @@ namespace musculus::fiber
 
     void advance_fast(double t_end);
     void advance_uniform(double t_end);
-    /// One cell step of length dt for every node, with the stimulus on or off.
+    /**
+     * The reaction part of one splitting (sub)step of length dt: every active block steps now;
+     * a latent block (see advance_fast) only accumulates dt and catches up in one step of the
+     * accumulated time once it reaches Rest time step or a multiple of it in time.
+     */
     void cell_step(double time, double dt, bool stimulus);
+    /// Cell steps of nodes [begin, end) over [time, time + dt], each at most max_dt long.
+    void react(unsigned int begin, unsigned int end, double time, double dt, double max_dt);
+    /// Applies the reaction time latent block @p block has accumulated up to @p t_end.
+    void catch_up(unsigned int block, double t_end);
+    /// catch_up() of every block, up to the current time.
+    void catch_up_all();
+    /// Whether latent blocks are in use (Rest time step > Time step on the fast path).
+    bool multirate() const;
+    /// Updates each block's activity from the last step's change of V (v_old -> V over h).
+    void classify_blocks(double h);
     /// One diffusion step of length dt.
     void diffusion_step(double dt);
     /// Whether every node's state equals node 0's (then diffusion is zero and one cell suffices).
@@ -152,6 +167,7 @@ namespace musculus::fiber
     std::vector<double> stimulus_weight; // n_padded, i_app per unit current
     std::vector<double> i_app;           // n_padded, uA/cm^2 of the current step
     cell::FastScheme cell_scheme;
+    std::unique_ptr<cell::FastStepper> stepper;
     std::vector<double> firings;
     std::vector<UpstrokeDetector> detectors;
     std::vector<double> v_old, work;
@@ -160,6 +176,15 @@ namespace musculus::fiber
     double t              = 0;
     double last_max_slope = 0;
     bool uniform          = true;
+    /// Blocks of about block_size nodes: latent ones (max |dV/dt| below Rest threshold, no
+    /// stimulus) take the reaction in steps of Rest time step while the diffusion keeps the
+    /// splitting step.
+    static constexpr unsigned int block_size = 32;
+    unsigned int n_blocks                    = 0;
+    std::vector<unsigned int> block_begin; ///< block b is nodes [block_begin[b], block_begin[b+1])
+    std::vector<unsigned char> block_latent, block_stimulated;
+    std::vector<double> block_pending; ///< reaction time not yet applied (ms)
+    std::vector<double> block_span;    ///< reaction time applied in the last step (ms)
     FibreStatistics stats;
     std::unique_ptr<ReferenceIntegrator> reference;
   };

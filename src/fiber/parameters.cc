@@ -88,9 +88,12 @@ namespace musculus::fiber
       "diffusion step; reference: CVODE BDF on the whole semi-discrete system. "
       "SPEC.md section 5.");
     prm.declare_entry("Splitting",
-                      "strang",
+                      "godunov",
                       Patterns::Selection("strang|godunov"),
-                      "Operator splitting of the fast path. SPEC.md section 5.");
+                      "Operator splitting of the fast path: godunov (cell step, then diffusion "
+                      "step) or strang (half cell steps around the diffusion step). At the same "
+                      "cost (one cell step per 0.005 ms) godunov is the more accurate here "
+                      "(src/fiber/README.md). SPEC.md section 5.");
     prm.declare_entry("Diffusion scheme",
                       "crank-nicolson",
                       Patterns::Selection("crank-nicolson|backward-euler"),
@@ -106,11 +109,11 @@ namespace musculus::fiber
                       "solution at this step for the upstroke detection. SPEC.md section 5.");
     prm.declare_entry(
       "Cell time step",
-      "0.0025",
+      "0.005",
       Patterns::Double(0),
       "Largest step of the cell model's fast scheme (ms); a splitting sub-step takes as "
-      "many equal cell steps as this requires. The default is one cell step per Strang half "
-      "step; the scheme is stable up to at least 0.005 ms (src/cell/README.md). SPEC.md "
+      "many equal cell steps as this requires. The default is one cell step per splitting "
+      "step; Shorten's scheme is stable to about 0.02 ms (src/cell/README.md). SPEC.md "
       "sections 4 and 5.");
     prm.declare_entry("Cell scheme",
                       "rush-larsen-heun",
@@ -120,14 +123,20 @@ namespace musculus::fiber
                       "for the stiff Ca2+ exchanges.");
     prm.declare_entry(
       "Rest time step",
-      "0.005",
+      "0.01",
       Patterns::Double(0),
-      "Splitting time step while a fibre is quiescent (no stimulus within this step, "
-      "max |dV/dt| below Rest threshold); equal to Time step switches it off (ms).");
+      "Cell step of the quiescent parts of a fibre (ms): blocks of 32 nodes whose max "
+      "|dV/dt| is below Rest threshold and that carry no stimulus take their cell steps "
+      "this long (the diffusion keeps Time step), and a wholly quiescent fibre takes "
+      "splitting steps this long. Equal to Time step switches it off. Half the stability "
+      "bound of the explicit part of Shorten's scheme (src/fiber/README.md).");
     prm.declare_entry("Rest threshold",
-                      "0.05",
+                      "1",
                       Patterns::Double(0),
-                      "max |dV/dt| (mV/ms) below which a fibre counts as quiescent.");
+                      "max |dV/dt| (mV/ms) below which a block of a fibre (or the whole fibre) "
+                      "counts as quiescent: well below the upstroke (hundreds of mV/ms) and the "
+                      "fast repolarization; at 1 mV/ms the latent blocks change A_2 by 1e-5 of "
+                      "its peak (src/fiber/README.md).");
     prm.declare_entry("Reference relative tolerance",
                       "1e-6",
                       Patterns::Double(0),

@@ -70,19 +70,21 @@ namespace musculus::fiber
   struct NumericalSettings
   {
     TimeMethod method         = TimeMethod::fast;
-    Splitting splitting       = Splitting::strang;
+    Splitting splitting       = Splitting::godunov;
     DiffusionScheme diffusion = DiffusionScheme::crank_nicolson;
     MassMatrix mass           = MassMatrix::consistent;
     double time_step = 0.005; ///< splitting step (ms); also the reference path's sampling step
     /// Largest step of the cell model's fast scheme (ms); each splitting sub-step takes as many as
-    /// needed. The default is cell::default_fast_dt: one cell step per Strang half step.
-    double cell_time_step = 0.0025;
+    /// needed. The default is one cell step per (Godunov) splitting step.
+    double cell_time_step = 0.005;
     /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
     std::string cell_scheme = "rush-larsen-heun";
-    /// Splitting step while the fibre is quiescent (ms); equal to time_step switches it off.
-    double rest_time_step = 0.005;
-    /// A fibre is quiescent when no stimulus is near and max |dV/dt| is below this (mV/ms).
-    double rest_threshold = 0.05;
+    /// Cell step of quiescent blocks, splitting step of a quiescent fibre (ms); equal to time_step
+    /// switches both off.
+    double rest_time_step = 0.01;
+    /// A block or fibre is quiescent when no stimulus is near and max |dV/dt| is below this
+    /// (mV/ms).
+    double rest_threshold = 1;
     double reference_rtol = 1e-6; ///< CVODE relative tolerance
     double reference_atol = 1e-7; ///< CVODE absolute tolerance (state units)
     /// dV/dt above which a node is in an upstroke (mV/ms); its maximum marks the upstroke time.

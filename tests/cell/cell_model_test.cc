@@ -245,7 +245,8 @@ TEST(CellModel, RushLarsenCoefficientsAreDiagonalDerivatives)
 // step assumes: each off-diagonal entry J(c_j, c_k) must be the derivative d f_cj / d y_ck (central
 // difference), each diagonal entry must lie between the full derivative and 0 (it keeps only the
 // exchanges within the chain), and J must conserve Ca2+: the volume-weighted column sums are 0
-// (else the step would create or destroy Ca2+ at every step and A_2 would drift).
+// (else the step would create or destroy Ca2+ at every step and A_2 would drift), and Mg2+
+// likewise.
 TEST(CellModel, StiffChainJacobian)
 {
   for (const std::string name : {"shorten-fast", "shorten-slow"})
@@ -253,8 +254,8 @@ TEST(CellModel, StiffChainJacobian)
       auto model           = make_cell_model(name);
       const unsigned int n = model->n_states();
       const auto chains    = model->stiff_chains();
-      ASSERT_EQ(chains.size(), 2u);
-      ASSERT_EQ(model->n_linearization_coefficients(), n + 8);
+      ASSERT_EQ(chains.size(), 3u);
+      ASSERT_EQ(model->n_linearization_coefficients(), n + 10);
       // Compartment volumes of shorten_2007_rhs (um^3).
       const double section = M_PI * std::pow(model->parameter("R_R"), 2);
       const double L_x     = model->parameter("L_x");
@@ -265,7 +266,9 @@ TEST(CellModel, StiffChainJacobian)
                                                {ShortenState::Ca_SR1, V_SR1},
                                                {ShortenState::Ca_SR2, V_SR2},
                                                {ShortenState::Ca_2, V_2},
-                                               {ShortenState::Ca_ATP2, V_2}};
+                                               {ShortenState::Ca_ATP2, V_2},
+                                               {ShortenState::Mg1, V_1},
+                                               {ShortenState::Mg2, V_2}};
       for (const auto &state : twitch_states(*model))
         {
           std::vector<Batch> y(n), f(n), a(model->n_linearization_coefficients());

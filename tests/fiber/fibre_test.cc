@@ -112,9 +112,13 @@ TEST(Fibre, UniformFibreAdvancesAsOneCell)
   fast.advance(5);
   reference.advance(5);
   EXPECT_GT(fast.statistics().uniform_steps, 0u);
-  // One cell per step (time_step / cell_time_step cell steps each), not one per node.
-  const auto per_step = static_cast<unsigned long long>(
-    std::ceil(spec.numerics.rest_time_step / spec.numerics.cell_time_step - 1e-9));
+  // One cell per step, not one per node: one cell step of Rest time step when latent blocks are on
+  // (rest_time_step > time_step), else as many as Cell time step requires.
+  const bool multirate = spec.numerics.rest_time_step > spec.numerics.time_step;
+  const auto per_step =
+    multirate ? 1ull
+              : static_cast<unsigned long long>(
+                  std::ceil(spec.numerics.rest_time_step / spec.numerics.cell_time_step - 1e-9));
   EXPECT_EQ(fast.statistics().cell_node_steps, per_step * fast.statistics().uniform_steps);
   for (unsigned int i = 0; i < fast.n_nodes(); ++i)
     EXPECT_TRUE(approx(fast.membrane_potential(i), reference.membrane_potential(i), 1e-3));

@@ -34,37 +34,86 @@ TEST(ShortenFibre, FastAndSlowPropagateSlowIsSlower)
   EXPECT_LT(cv[1], cv[0]);
 }
 
-// The cell step of the fibres is stable during propagation at its default (one cell step per Strang
-// half step, 2.5e-3 ms) and at the whole splitting step (time step 0.01 ms, cell step 5e-3 ms):
-// both fibre types, 16 points per mm, every node fires once, every state stays finite
-// (Fibre::advance throws otherwise), Ca2+ stays positive. Wrong if the stiff Ca2+ exchanges were
-// integrated explicitly again: that scheme gave NaN in Ca_1 at cell steps of 5e-4 ms and above. The
-// default is checked too, so that lowering it again cannot make this test pass silently.
+// The cell step of the fibres is stable during propagation at its default (one cell step per
+// Godunov splitting step, 5e-3 ms) and at twice that (1e-2 ms): both fibre types, 16 points per
+// mm, every node fires once, every state stays finite (Fibre::advance throws otherwise), Ca2+ stays
+// positive. Wrong if the stiff Ca2+ exchanges were integrated explicitly again (NaN in Ca_1 at cell
+// steps of 5e-4 ms and above), or the Mg2+ diffusion (Heun bound 2 / 204 ms for the slow type, NaN
+// at 1e-2 ms before it was a stiff chain). The default is checked too, so that lowering it again
+// cannot make this test pass silently.
 TEST(ShortenFibre, CellStepStableDuringPropagation)
 {
   FibreParameters defaults;
-  EXPECT_GE(defaults.numerics.cell_time_step, 2.5e-3);
+  EXPECT_GE(defaults.numerics.cell_time_step, 5e-3);
   for (const std::string type : {"fast", "slow"})
-    for (const double time_step : {0.005, 0.01})
+    for (const double factor : {1.0, 2.0})
       {
         FibreParameters prm;
-        prm.numerics.time_step      = time_step;
-        prm.numerics.cell_time_step = std::max(prm.numerics.cell_time_step, 0.5 * time_step);
+        const double step           = factor * defaults.numerics.cell_time_step;
+        prm.numerics.time_step      = step;
+        prm.numerics.cell_time_step = step;
+        prm.numerics.rest_time_step = std::max(prm.numerics.rest_time_step, step);
         Fibre f                     = shorten_fibre(type, 8, 16, prm);
         f.set_firing_times({0.5});
         double min_Ca = 1e300;
         for (double t = 0.5; t <= 12; t += 0.5)
           {
-            ASSERT_NO_THROW(f.advance(t)) << type << " time step " << time_step;
+            ASSERT_NO_THROW(f.advance(t)) << type << " cell step " << step;
             for (const char *name : {"Ca_1", "Ca_SR1", "Ca_2", "Ca_SR2"})
               {
                 const double *c = f.state(f.model().state_index(name));
                 min_Ca          = std::min(min_Ca, *std::min_element(c, c + f.n_nodes()));
               }
           }
-        EXPECT_TRUE(every_node_fired(f, 1)) << type << " time step " << time_step;
-        EXPECT_GT(min_Ca, 0.0) << type << " time step " << time_step;
+        EXPECT_TRUE(every_node_fired(f, 1)) << type << " cell step " << step;
+        EXPECT_GT(min_Ca, 0.0) << type << " cell step " << step;
       }
+}
+
+// Latent blocks (Rest time step > Time step: quiescent blocks of 32 nodes take cell steps of Rest
+// time step) follow the fibre that steps every node at every splitting step: a 16 mm fibre, two
+// firings 20 ms apart, 40 ms in the coupled driver's 1 ms increments, both types. Measured (fast /
+// slow): max |A_2 - A_2 full| 5.2e-5 / 4.9e-6 of the peak, CV within 5e-7, V within 3e-4 / 5e-4 mV
+// at the end; 57 % / 31 % of the node-steps latent, 0.66 / 0.83 times the cell node-steps. Wrong
+// if a latent block never caught up its reaction time or caught up the wrong length (A_2 and V
+// would lag by up to 20 ms of recovery), if a block stayed latent as the action potential arrived
+// (a node would miss it), or if blocks were never latent.
+TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
+{
+  for (const std::string type : {"fast", "slow"})
+    {
+      FibreParameters multirate, full;
+      ASSERT_GT(multirate.numerics.rest_time_step, multirate.numerics.time_step);
+      full.numerics.rest_time_step = full.numerics.time_step;
+      Fibre a = shorten_fibre(type, 16, 16, multirate), b = shorten_fibre(type, 16, 16, full);
+      for (Fibre *f : {&a, &b})
+        f->set_firing_times({0.5, 20.5});
+      const unsigned int a2 = a.model().state_index("A_2");
+      double max_diff = 0, peak = 0;
+      for (int k = 1; k <= 40; ++k)
+        {
+          a.advance(k);
+          b.advance(k);
+          for (unsigned int i = 0; i < a.n_nodes(); ++i)
+            {
+              max_diff = std::max(max_diff, std::abs(a.state(a2)[i] - b.state(a2)[i]));
+              peak     = std::max(peak, b.state(a2)[i]);
+            }
+        }
+      EXPECT_TRUE(every_node_fired(a, 2)) << type;
+      EXPECT_LT(max_diff, 2e-4 * peak) << type;
+      for (unsigned int event = 0; event < 2; ++event)
+        EXPECT_TRUE(
+          approx(a.conduction_velocity(event).mean(), b.conduction_velocity(event).mean(), 0, 1e-5))
+          << type << " firing " << event;
+      for (unsigned int i = 0; i < a.n_nodes(); ++i)
+        EXPECT_TRUE(approx(a.membrane_potential(i), b.membrane_potential(i), 0.01))
+          << type << " node " << i;
+      const FibreStatistics &sa = a.statistics(), &sb = b.statistics();
+      EXPECT_GT(sa.latent_node_steps, 0.2 * sa.steps * a.n_nodes()) << type;
+      EXPECT_LT(sa.cell_node_steps, 0.9 * sb.cell_node_steps) << type;
+      EXPECT_EQ(sb.latent_node_steps, 0u) << type;
+    }
 }
 
 // Advancing in increments gives the solution of one call (the coupled driver advances fibres in
