@@ -1,5 +1,5 @@
-// Assembly and Newton-step time of the Q2-Q1 mechanics solver on the TA template (48 elements) and
-// its refinement; per-DoF times in the counters (SPEC.md section 7). Run:
+// Assembly, Newton-step and solve-sequence time of the Q2-Q1 mechanics solver on the TA template
+// (48 elements) and its refinement; per-DoF times in the counters (SPEC.md section 7). Run:
 // build/bench/bench_mechanics
 #include "anatomy/geometry.h"
 #include "mechanics/parameters.h"
@@ -51,10 +51,32 @@ namespace
       solver->newton_step();
     report(state, *solver);
   }
+
+  // A coupled run's mechanics in miniature: 20 solves of a slowly rising activation, each a warm
+  // start from the last (extrapolated); counter: linear solves per solve().
+  void BM_MechanicsSolveSequence(benchmark::State &state)
+  {
+    unsigned long n_solves = 0, n_linear = 0;
+    for (auto _ : state)
+      {
+        state.PauseTiming();
+        auto solver = make_solver(state.range(0));
+        state.ResumeTiming();
+        for (unsigned int k = 0; k < 20; ++k)
+          {
+            solver->set_uniform_activation(mechanics::ActiveState{0.1 + 0.01 * k, 0, 0, 0});
+            solver->solve();
+            ++n_solves;
+            n_linear += solver->n_newton_iterations();
+          }
+      }
+    state.counters["linear_solves_per_solve"] = double(n_linear) / double(n_solves);
+  }
 } // namespace
 
 BENCHMARK(BM_MechanicsAssembly)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MechanicsNewtonStep)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_MechanicsSolveSequence)->Arg(0)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 int main(int argc, char **argv)
 {

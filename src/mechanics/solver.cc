@@ -17,14 +17,17 @@
 #include <deal.II/fe/mapping_q_cache.h>
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
-#include <deal.II/lac/petsc_solver.h>
+#include <deal.II/lac/exceptions.h>
 #include <deal.II/lac/petsc_sparse_matrix.h>
 #include <deal.II/lac/petsc_vector.h>
-#include <deal.II/lac/solver_control.h>
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/data_out.h>
 #include <deal.II/numerics/vector_tools_boundary.h>
 
+#include <petscksp.h>
+
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -46,6 +49,14 @@ namespace musculus::mechanics
 
   namespace
   {
+    /// Nodes of the Q2 displacement and Q1 pressure elements of the solver.
+    constexpr unsigned int n_u_nodes = 27, n_p_nodes = 8;
+
+    void check_petsc(const PetscErrorCode code)
+    {
+      AssertThrow(code == 0, ExcPETScError(code));
+    }
+
     /// Position of a (possibly refined) cell inside its coarse cell: unit coordinates origin + size
     /// * x.
     struct SubBox
@@ -120,12 +131,37 @@ namespace musculus::mechanics
     double pin_value  = 0.0;
 
     PETScWrappers::MPI::SparseMatrix jacobian;
-    PETScWrappers::MPI::Vector solution;      // ghosted
-    PETScWrappers::MPI::Vector converged;     // owned: last converged state
+    /// MUMPS (through PETSc) on the Jacobian, kept across Newton steps and solves so that the
+    /// symbolic analysis is done once per sparsity pattern; reset by make_constraints().
+    KSP direct_solver = nullptr;
+    PETScWrappers::MPI::Vector solution;  // ghosted
+    PETScWrappers::MPI::Vector converged; // owned: last converged state
+    PETScWrappers::MPI::Vector previous;  // owned: converged before the last solve()
+    /// solved: converged is the result of a completed solve() (not after a change of the
+    /// constraints or a failed solve); have_increment: previous is too, of the solve() before.
+    bool solved = false, have_increment = false;
     PETScWrappers::MPI::Vector residual;      // owned, constrained rows zero
     PETScWrappers::MPI::Vector full_residual; // owned, no constraints applied
 
     std::vector<DoFHandler<3>::active_cell_iterator> cells; // locally owned, in this order
+
+    /// Reference geometry of a locally owned cell at its quadrature points (the total Lagrangian
+    /// form never updates it, so assemble() computes no mapping).
+    struct CellGeometry
+    {
+      std::vector<types::global_dof_index> dofs;
+      std::vector<Tensor<2, 3>> inverse_jacobian; ///< d xi / dX
+      std::vector<double> JxW;
+    };
+    std::vector<CellGeometry> geometry; // same order as cells
+    /// Local DoF of displacement component c at Q2 node a (u_dof[a][c]) and of the pressure at Q1
+    /// node b (p_dof[b]).
+    std::array<std::array<unsigned int, 3>, n_u_nodes> u_dof;
+    std::array<unsigned int, n_p_nodes> p_dof;
+    /// Q2 shape gradients and Q1 shape values on the unit cell at the quadrature points
+    /// ([q][node]).
+    std::vector<std::array<Tensor<1, 3>, n_u_nodes>> unit_gradients;
+    std::vector<std::array<double, n_p_nodes>> unit_values;
     std::vector<GaussPoint> points;
     std::vector<Tensor<1, 3>> a0;
     std::vector<ActiveState> active_target, active_converged, active_now;
@@ -165,6 +201,7 @@ namespace musculus::mechanics
       init_attachments();
       solution.reinit(owned, relevant, comm);
       converged.reinit(owned, comm);
+      previous.reinit(owned, comm);
       // Start from the stress-free reference: u = 0 and p = c1 + 2 c2 make S(I) = 0 for the
       // matrix (SPEC.md section 7), so an unloaded solve has nothing to do and the first Newton
       // step of a loaded one does not also have to find the pressure scale.
@@ -179,6 +216,8 @@ namespace musculus::mechanics
       scale_p        = L * L * L;
       set_isometric(0.0);
     }
+
+    ~Impl() { reset_direct_solver(); }
 
     void check_and_copy_mesh(const anatomy::MuscleMesh &mesh)
     {
@@ -275,13 +314,45 @@ namespace musculus::mechanics
 
     void init_points()
     {
-      FEValues<3> fe_values(mapping, fe, quadrature, update_quadrature_points | update_JxW_values);
+      FEValues<3> fe_values(mapping,
+                            fe,
+                            quadrature,
+                            update_quadrature_points | update_JxW_values |
+                              update_inverse_jacobians);
+      AssertThrow(fe.n_dofs_per_cell() == 3 * n_u_nodes + n_p_nodes, ExcInternalError());
+      for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+        {
+          const auto [component, node] = fe.system_to_component_index(i);
+          if (component < 3)
+            u_dof[node][component] = i;
+          else
+            p_dof[node] = i;
+        }
+      unit_gradients.resize(quadrature.size());
+      unit_values.resize(quadrature.size());
+      for (unsigned int q = 0; q < quadrature.size(); ++q)
+        {
+          for (unsigned int a = 0; a < n_u_nodes; ++a)
+            unit_gradients[q][a] = fe.base_element(0).shape_grad(a, quadrature.point(q));
+          for (unsigned int b = 0; b < n_p_nodes; ++b)
+            unit_values[q][b] = fe.base_element(1).shape_value(b, quadrature.point(q));
+        }
       total_volume = 0;
       for (const auto &cell : dof_handler.active_cell_iterators())
         if (cell->is_locally_owned())
           {
             cells.push_back(cell);
             fe_values.reinit(cell);
+            CellGeometry cell_geometry;
+            cell_geometry.dofs.resize(fe.n_dofs_per_cell());
+            cell->get_dof_indices(cell_geometry.dofs);
+            for (unsigned int q = 0; q < quadrature.size(); ++q)
+              {
+                cell_geometry.inverse_jacobian.push_back(
+                  Tensor<2, 3>(fe_values.inverse_jacobian(q)));
+                cell_geometry.JxW.push_back(fe_values.JxW(q));
+              }
+            geometry.push_back(std::move(cell_geometry));
             const SubBox box    = sub_box(cell);
             const auto &element = elements[box.coarse];
             for (unsigned int q = 0; q < quadrature.size(); ++q)
@@ -404,8 +475,14 @@ namespace musculus::mechanics
         for (unsigned int j = 0; j < 4; ++j)
           coupling[i][j] = (i == 3 && j == 3) ? DoFTools::none : DoFTools::always;
       DoFTools::make_sparsity_pattern(dof_handler, coupling, dsp, constraints, false);
+      // An explicit (zero) diagonal in the pressure rows: PETSc's symmetric MUMPS input takes each
+      // row from its diagonal entry on.
+      for (const auto dof : owned_pressure)
+        dsp.add(dof, dof);
       SparsityTools::distribute_sparsity_pattern(dsp, owned, comm, relevant);
+      reset_direct_solver();
       jacobian.reinit(owned, owned, dsp, comm);
+      solved = have_increment = false;
     }
 
     /// Sets the constrained DoFs to start + s (target - start) and the activation likewise.
@@ -433,89 +510,154 @@ namespace musculus::mechanics
     {
       if (with_matrix)
         jacobian = 0;
-      residual      = 0;
-      full_residual = 0;
-      FEValues<3> fv(mapping, fe, quadrature, update_values | update_gradients | update_JxW_values);
-      const FEValuesExtractors::Vector u_ex(0);
-      const FEValuesExtractors::Scalar p_ex(3);
+      residual             = 0;
+      full_residual        = 0;
       const unsigned int n = fe.n_dofs_per_cell(), n_q = quadrature.size();
       FullMatrix<double> cell_matrix(n, n);
       Vector<double> cell_rhs(n);
-      std::vector<types::global_dof_index> dofs(n);
-      std::vector<Tensor<2, 3>> grad_u(n_q);
-      std::vector<double> p_values(n_q);
-      std::vector<SymmetricTensor<2, 3>> dE(n), T(n);
-      std::vector<unsigned int> component(n);
-      for (unsigned int i = 0; i < n; ++i)
-        component[i] = fe.system_to_component_index(i).first;
+      std::vector<double> local(n);
+      // Node-major accumulators: K_uu[a][3c+d][b] couples (node a, component c) with (b, d), b <=
+      // a; K_up[a][c][b] couples (a, c) with pressure node b.
+      std::vector<double> K_uu(n_u_nodes * 9 * n_u_nodes), K_up(n_u_nodes * 3 * n_p_nodes);
+      std::array<double, 3 * n_u_nodes> r_u;
+      std::array<double, n_p_nodes> r_p;
+      // Shape gradients at X, one array per direction (contiguous over the nodes).
+      std::array<std::array<double, n_u_nodes>, 3> g;
+      double D[3][3][3][3], X[3][3][3][3];
 
       std::size_t point = 0;
       bool inverted     = false;
-      for (const auto &cell : cells)
+      for (std::size_t c = 0; c < cells.size(); ++c)
         {
-          fv.reinit(cell);
-          cell->get_dof_indices(dofs);
-          fv[u_ex].get_function_gradients(solution, grad_u);
-          fv[p_ex].get_function_values(solution, p_values);
-          cell_matrix = 0;
-          cell_rhs    = 0;
+          const CellGeometry &cell = geometry[c];
+          solution.extract_subvector_to(cell.dofs.begin(), cell.dofs.end(), local.begin());
+          std::fill(K_uu.begin(), K_uu.end(), 0.0);
+          std::fill(K_up.begin(), K_up.end(), 0.0);
+          r_u.fill(0.0);
+          r_p.fill(0.0);
           for (unsigned int q = 0; q < n_q; ++q, ++point)
             {
-              const Tensor<2, 3> F = unit_symmetric_tensor<3>() + grad_u[q];
+              const Tensor<2, 3> &inverse_jacobian = cell.inverse_jacobian[q];
+              Tensor<2, 3> F                       = unit_symmetric_tensor<3>();
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                {
+                  const Tensor<1, 3> grad = unit_gradients[q][a] * inverse_jacobian;
+                  for (unsigned int k = 0; k < 3; ++k)
+                    {
+                      g[k][a] = grad[k];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        F[i][k] += local[u_dof[a][i]] * grad[k];
+                    }
+                }
+              double p = 0;
+              for (unsigned int b = 0; b < n_p_nodes; ++b)
+                p += local[p_dof[b]] * unit_values[q][b];
               // sqrt(det C) cannot see an inverted element: reject it here (the line search backs
               // off).
-              inverted                            = inverted || !(determinant(F) > 0.0);
-              const auto st                       = material.evaluate(symmetrize(transpose(F) * F),
-                                                a0[point],
-                                                p_values[q],
-                                                active_now[point]);
-              const double w                      = fv.JxW(q);
-              const SymmetricTensor<4, 3> tangent = 2.0 * st.dS_dC;
-              for (unsigned int i = 0; i < n; ++i)
-                if (component[i] < 3)
-                  {
-                    // dE_i = sym(F^T grad N_i) with grad N_i = e_c (x) g: sym(F[c] (x) g).
-                    const Tensor<1, 3> g = fv.shape_grad(i, q);
-                    dE[i]                = symmetrize(outer_product(F[component[i]], g));
-                    T[i]                 = tangent * dE[i];
-                    cell_rhs(i) += (st.S * dE[i]) * w;
-                  }
-                else
-                  cell_rhs(i) -= fv.shape_value(i, q) * (st.J - 1.0) * w;
+              inverted = inverted || !(determinant(F) > 0.0);
+              const auto st =
+                material.evaluate(symmetrize(transpose(F) * F), a0[point], p, active_now[point]);
+              const double w = cell.JxW[q];
+              // R_(a,i) = int (F S)_iA dN_a/dX_A (S : sym(F^T grad v) for v = N_a e_i).
+              const Tensor<2, 3> P = F * Tensor<2, 3>(st.S);
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                for (unsigned int i = 0; i < 3; ++i)
+                  r_u[3 * a + i] += (P[i][0] * g[0][a] + P[i][1] * g[1][a] + P[i][2] * g[2][a]) * w;
+              for (unsigned int b = 0; b < n_p_nodes; ++b)
+                r_p[b] -= unit_values[q][b] * (st.J - 1.0) * w;
               if (!with_matrix)
                 continue;
-              for (unsigned int i = 0; i < n; ++i)
+
+              // K_(a,i)(b,k) = int dN_a/dX_A D_iAkB dN_b/dX_B + delta_ik grad N_a . S grad N_b with
+              // D_iAkB = F_iI (2 dS/dC)_IAJB F_kJ; K_(a,i)(p,b) = int (F dS/dp)_iA dN_a/dX_A N_b.
+              for (unsigned int I = 0; I < 3; ++I)
+                for (unsigned int A = 0; A < 3; ++A)
+                  for (unsigned int J = 0; J < 3; ++J)
+                    for (unsigned int B = 0; B < 3; ++B)
+                      D[I][A][J][B] = 2.0 * st.dS_dC[I][A][J][B];
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int A = 0; A < 3; ++A)
+                  for (unsigned int J = 0; J < 3; ++J)
+                    for (unsigned int B = 0; B < 3; ++B)
+                      X[i][A][J][B] =
+                        F[i][0] * D[0][A][J][B] + F[i][1] * D[1][A][J][B] + F[i][2] * D[2][A][J][B];
+              for (unsigned int i = 0; i < 3; ++i)
+                for (unsigned int A = 0; A < 3; ++A)
+                  for (unsigned int k = 0; k < 3; ++k)
+                    for (unsigned int B = 0; B < 3; ++B)
+                      D[i][A][k][B] = (X[i][A][0][B] * F[k][0] + X[i][A][1][B] * F[k][1] +
+                                       X[i][A][2][B] * F[k][2]) *
+                                      w;
+              const Tensor<2, 3> S  = w * Tensor<2, 3>(st.S);
+              const Tensor<2, 3> Fp = w * F * Tensor<2, 3>(st.dS_dp);
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
                 {
-                  if (component[i] < 3)
+                  // h[i][k][B] = dN_a/dX_A D_iAkB (+ delta_ik (S grad N_a)_B).
+                  double h[3][3][3];
+                  for (unsigned int i = 0; i < 3; ++i)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      for (unsigned int B = 0; B < 3; ++B)
+                        h[i][k][B] = g[0][a] * D[i][0][k][B] + g[1][a] * D[i][1][k][B] +
+                                     g[2][a] * D[i][2][k][B];
+                  for (unsigned int B = 0; B < 3; ++B)
                     {
-                      const Tensor<1, 3> Sg_i = st.S * fv.shape_grad(i, q);
-                      const double dSdp_dE    = st.dS_dp * dE[i];
-                      for (unsigned int j = 0; j <= i; ++j)
-                        if (component[j] < 3)
-                          {
-                            double k = T[i] * dE[j];
-                            if (component[i] == component[j])
-                              k += Sg_i * fv.shape_grad(j, q);
-                            cell_matrix(i, j) += k * w;
-                          }
-                        else
-                          cell_matrix(i, j) += dSdp_dE * fv.shape_value(j, q) * w;
+                      const double Sg = S[B][0] * g[0][a] + S[B][1] * g[1][a] + S[B][2] * g[2][a];
+                      for (unsigned int i = 0; i < 3; ++i)
+                        h[i][i][B] += Sg;
                     }
-                  else
-                    for (unsigned int j = 0; j <= i; ++j)
-                      if (component[j] < 3)
-                        cell_matrix(i, j) += (st.dS_dp * dE[j]) * fv.shape_value(i, q) * w;
+                  double *K_a = &K_uu[a * 9 * n_u_nodes];
+                  for (unsigned int ik = 0; ik < 9; ++ik)
+                    {
+                      const double h0 = h[ik / 3][ik % 3][0], h1 = h[ik / 3][ik % 3][1],
+                                   h2 = h[ik / 3][ik % 3][2];
+                      double *K       = K_a + ik * n_u_nodes;
+                      for (unsigned int b = 0; b <= a; ++b)
+                        K[b] += h0 * g[0][b] + h1 * g[1][b] + h2 * g[2][b];
+                    }
+                  for (unsigned int i = 0; i < 3; ++i)
+                    {
+                      const double Fpg =
+                        Fp[i][0] * g[0][a] + Fp[i][1] * g[1][a] + Fp[i][2] * g[2][a];
+                      for (unsigned int b = 0; b < n_p_nodes; ++b)
+                        K_up[(3 * a + i) * n_p_nodes + b] += Fpg * unit_values[q][b];
+                    }
                 }
             }
+          for (unsigned int a = 0; a < n_u_nodes; ++a)
+            for (unsigned int i = 0; i < 3; ++i)
+              cell_rhs(u_dof[a][i]) = r_u[3 * a + i];
+          for (unsigned int b = 0; b < n_p_nodes; ++b)
+            cell_rhs(p_dof[b]) = r_p[b];
+          full_residual.add(cell.dofs, cell_rhs);
           if (with_matrix)
-            for (unsigned int i = 0; i < n; ++i)
-              for (unsigned int j = i + 1; j < n; ++j)
-                cell_matrix(i, j) = cell_matrix(j, i);
-          full_residual.add(dofs, cell_rhs);
-          if (with_matrix)
-            constraints.distribute_local_to_global(cell_matrix, cell_rhs, dofs, jacobian, residual);
+            {
+              // Both triangles from the b <= a half (the Jacobian is symmetric).
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                for (unsigned int ik = 0; ik < 9; ++ik)
+                  for (unsigned int b = 0; b <= a; ++b)
+                    {
+                      const unsigned int row = u_dof[a][ik / 3], col = u_dof[b][ik % 3];
+                      const double k        = K_uu[(a * 9 + ik) * n_u_nodes + b];
+                      cell_matrix(row, col) = k;
+                      cell_matrix(col, row) = k;
+                    }
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                for (unsigned int i = 0; i < 3; ++i)
+                  for (unsigned int b = 0; b < n_p_nodes; ++b)
+                    {
+                      const unsigned int row = u_dof[a][i], col = p_dof[b];
+                      const double k        = K_up[(3 * a + i) * n_p_nodes + b];
+                      cell_matrix(row, col) = k;
+                      cell_matrix(col, row) = k;
+                    }
+              for (unsigned int b = 0; b < n_p_nodes; ++b)
+                for (unsigned int e = 0; e < n_p_nodes; ++e)
+                  cell_matrix(p_dof[b], p_dof[e]) = 0.0;
+              constraints.distribute_local_to_global(
+                cell_matrix, cell_rhs, cell.dofs, jacobian, residual);
+            }
           else
-            constraints.distribute_local_to_global(cell_rhs, dofs, residual);
+            constraints.distribute_local_to_global(cell_rhs, cell.dofs, residual);
         }
       if (with_matrix)
         jacobian.compress(VectorOperation::add);
@@ -541,17 +683,43 @@ namespace musculus::mechanics
              norm_p <= settings.newton_tolerance * scale_p;
     }
 
-    /// Solves J du = -R; returns du (owned, constrained entries zero).
-    PETScWrappers::MPI::Vector solve_linear()
+    /// Solves J du = -R for @p du (owned, constrained entries zero); false if the factorization
+    /// failed (a singular Jacobian).
+    bool solve_linear(PETScWrappers::MPI::Vector &du)
     {
-      PETScWrappers::MPI::Vector du(owned, comm), rhs(owned, comm);
+      PETScWrappers::MPI::Vector rhs(owned, comm);
       rhs = residual;
       rhs *= -1.0;
-      SolverControl control(1, 0);
-      PETScWrappers::SparseDirectMUMPS direct(control, comm);
-      direct.solve(jacobian, du, rhs);
+      if (!direct_solver)
+        {
+          // The Jacobian is symmetric (see the class documentation): an LDL^T factorization
+          // (MUMPS, symmetric indefinite) needs half the work of LU.
+          check_petsc(KSPCreate(comm, &direct_solver));
+          check_petsc(KSPSetType(direct_solver, KSPPREONLY));
+          PC pc;
+          check_petsc(KSPGetPC(direct_solver, &pc));
+          check_petsc(PCSetType(pc, PCCHOLESKY));
+          check_petsc(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
+          check_petsc(MatSetOption(jacobian.petsc_matrix(), MAT_SYMMETRIC, PETSC_TRUE));
+          check_petsc(MatSetOption(jacobian.petsc_matrix(), MAT_SYMMETRY_ETERNAL, PETSC_TRUE));
+          check_petsc(KSPSetFromOptions(direct_solver));
+        }
+      // Same matrix object with new values: PETSc redoes only the numeric factorization.
+      check_petsc(KSPSetOperators(direct_solver, jacobian, jacobian));
+      check_petsc(KSPSolve(direct_solver, rhs, du));
+      KSPConvergedReason reason;
+      check_petsc(KSPGetConvergedReason(direct_solver, &reason));
+      if (reason < 0)
+        return false;
       constraints.set_zero(du);
-      return du;
+      return true;
+    }
+
+    void reset_direct_solver()
+    {
+      if (direct_solver)
+        check_petsc(KSPDestroy(&direct_solver));
+      direct_solver = nullptr;
     }
 
     void log_line(const std::string &text) const
@@ -560,11 +728,18 @@ namespace musculus::mechanics
         *settings.log << text << std::endl;
     }
 
-    /// Newton with line search for the current load; true when converged.
-    bool newton()
+    /**
+     * Newton with line search for the current load from the current solution; true when
+     * converged. @p assembled: the residual of the current solution is assembled. Trial states
+     * get the residual only, the Jacobian is assembled at accepted states that are not converged.
+     */
+    bool newton(const bool assembled)
     {
-      assemble(true);
+      if (!assembled)
+        assemble(false);
       double m0 = merit();
+      PETScWrappers::MPI::Vector du(owned, comm), start(owned, comm), trial(owned, comm);
+      bool chord = false;
       for (unsigned int it = 0;; ++it)
         {
           history.push_back(m0);
@@ -573,8 +748,31 @@ namespace musculus::mechanics
           if (it == settings.max_newton_iterations || !std::isfinite(m0))
             return false;
           ++iterations;
-          const PETScWrappers::MPI::Vector du = solve_linear();
-          PETScWrappers::MPI::Vector start(owned, comm), trial(owned, comm);
+          if (chord)
+            {
+              // Chord step with the factorization of the last Jacobian (not reassembled since):
+              // kept if it reduces the merit ten-fold, else replaced by a Newton step from the same
+              // state.
+              start = solution;
+              if (solve_linear(du))
+                {
+                  trial = start;
+                  trial.add(1.0, du);
+                  solution = trial;
+                  assemble(false);
+                  if (merit() <= 0.1 * m0)
+                    {
+                      m0 = merit();
+                      continue;
+                    }
+                }
+              solution = start;
+              chord    = false;
+              ++iterations;
+            }
+          assemble(true);
+          if (!solve_linear(du))
+            return false;
           start        = solution;
           double alpha = 1.0, m = 0.0;
           const unsigned int max_backtracks = settings.line_search ? 10 : 0;
@@ -583,19 +781,43 @@ namespace musculus::mechanics
               trial = start;
               trial.add(alpha, du);
               solution = trial;
-              assemble(ls == 0);
+              assemble(false);
               m = merit();
               if (ls == max_backtracks || (std::isfinite(m) && m <= (1.0 - 1e-4 * alpha) * m0))
-                {
-                  if (ls > 0 && !is_converged())
-                    assemble(true);
-                  break;
-                }
+                break;
               alpha *= 0.5;
             }
           if (alpha < 1.0)
             log_line("    line search: step " + std::to_string(alpha));
-          m0 = m;
+          // A full step that reduced the merit 100-fold: quadratic convergence has set in and the
+          // Jacobian changes little from here.
+          chord = settings.chord_steps && alpha == 1.0 && m <= 0.01 * m0;
+          m0    = m;
+        }
+    }
+
+    /**
+     * After apply_load(1): replaces the start by the linear extrapolation u_n + (u_n - u_{n-1})
+     * of the last two converged solves if that has the smaller residual (an inverted element
+     * gives an infinite one). Leaves the residual of the chosen start assembled.
+     */
+    void extrapolate_start()
+    {
+      assemble(false);
+      const double m_plain = merit();
+      PETScWrappers::MPI::Vector plain(owned, comm), guess(owned, comm), increment(owned, comm);
+      plain     = solution;
+      increment = converged;
+      increment.add(-1.0, previous);
+      constraints.set_zero(increment); // the boundary values are those of apply_load()
+      guess = plain;
+      guess.add(1.0, increment);
+      solution = guess;
+      assemble(false);
+      if (!(merit() < m_plain))
+        {
+          solution = plain;
+          assemble(false);
         }
     }
 
@@ -603,6 +825,9 @@ namespace musculus::mechanics
     {
       history.clear();
       iterations = 0;
+      PETScWrappers::MPI::Vector start(owned, comm);
+      start                        = converged;
+      const bool start_is_solution = solved;
       // Ramp from the last converged state to the target in steps, halving a failing step and
       // doubling the step after an easy one. Steps never fall below 2^-max_step_halvings of the
       // whole change, which bounds the work of a solve that cannot succeed.
@@ -615,8 +840,11 @@ namespace musculus::mechanics
           // the converged state is updated after every accepted substep, so rescale.
           const double s = (s_end - done) / (1.0 - done);
           apply_load(s);
+          const bool whole_step = (done == 0.0 && step == 1.0);
+          if (whole_step && have_increment)
+            extrapolate_start();
           const unsigned int iterations_before = iterations;
-          if (newton())
+          if (newton(whole_step && have_increment))
             {
               converged = solution;
               for (std::size_t i = 0; i < active_now.size(); ++i)
@@ -630,8 +858,10 @@ namespace musculus::mechanics
           else
             {
               solution = converged;
+              solved   = false;
               if (step <= min_step)
                 {
+                  have_increment = false;
                   assemble(false); // keep reactions and residuals consistent with the kept state
                   std::ostringstream out;
                   out.precision(3);
@@ -649,6 +879,9 @@ namespace musculus::mechanics
               log_line("  load step halved to " + std::to_string(step));
             }
         }
+      previous       = start;
+      have_increment = start_is_solution;
+      solved         = true;
     }
   };
 
@@ -846,7 +1079,8 @@ namespace musculus::mechanics
   void QuasiStaticSolver::newton_step()
   {
     impl->assemble(true);
-    const auto du = impl->solve_linear();
+    PETScWrappers::MPI::Vector du(impl->owned, impl->comm);
+    AssertThrow(impl->solve_linear(du), ExcMessage("newton_step: singular Jacobian"));
     PETScWrappers::MPI::Vector u(impl->owned, impl->comm);
     u = impl->solution;
     u += du;

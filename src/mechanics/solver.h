@@ -31,6 +31,7 @@ namespace musculus::mechanics
     unsigned int max_newton_iterations = 25;
     unsigned int max_step_halvings     = 6;
     bool line_search                   = true;
+    bool chord_steps                   = false;   ///< see QuasiStaticSolver::solve()
     std::ostream *log                  = nullptr; ///< Newton progress (rank 0), not owned
 
     static SolverSettings from(const MechanicsParameters &parameters);
@@ -100,8 +101,9 @@ namespace musculus::mechanics
    * Lagrangian, Taylor-Hood Q2-Q1 (displacement u, continuous pressure p) on the muscle mesh with
    * its exact tri-quadratic geometry (a degree-2 MappingQCache evaluated from the elements' 27
    * nodes, exact on refined meshes too), the MuscleMaterial law at every Gauss point, Newton's
-   * method with line search, load stepping (halving) and a sparse direct solve (MUMPS through
-   * PETSc), on a distributed mesh.
+   * method with line search, load stepping (halving) and a sparse direct solve (symmetric
+   * indefinite LDL^T by MUMPS through PETSc, its symbolic analysis kept across solves), on a
+   * distributed mesh.
    *
    * Weak form: find (u, p) with, for all (v, q),
    * \f[ \int_{\Omega_0} S : \mathrm{sym}(F^T \nabla_0 v)\,dV = 0,\qquad
@@ -154,12 +156,19 @@ namespace musculus::mechanics
      * iterations; steps stay >= 2^-SolverSettings::max_step_halvings of the whole change. Converged
      * when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3 (L = V^{1/3}). Throws SolverError with
      * the residual history when a step cannot be completed; the last converged state is then kept.
+     *
+     * When the last two solves converged with the same boundary conditions, Newton starts from the
+     * extrapolation u_n + (u_n - u_{n-1}) of their results if its residual is smaller than that of
+     * u_n (so the Newton path, not the tolerance, depends on the solves before). With
+     * SolverSettings::chord_steps, a full Newton step that reduced the scaled residual 100-fold is
+     * followed by steps with the same factorized Jacobian while each reduces it ten-fold: faster,
+     * but the result is then converged to about the tolerance instead of far beyond it.
      */
     void solve();
 
-    /// Scaled residual norms of every Newton iteration of the last solve() (all its load steps).
+    /// Scaled residual norms of the accepted iterates of the last solve() (all its load steps).
     const std::vector<double> &residual_history() const;
-    /// Newton iterations of the last solve().
+    /// Linear solves (Newton and chord steps) of the last solve().
     unsigned int n_newton_iterations() const;
 
     /// The force the muscle exerts on attachments 0 and 1 at the current state.
