@@ -4,9 +4,11 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace musculus::testing
 {
@@ -34,6 +36,17 @@ namespace musculus::testing
   inline std::string shared_data(const std::string &relative)
   {
     return std::string(MUSCULUS_SHARED_DATA) + "/" + relative;
+  }
+
+  /**
+   * A path in the temporary directory for @p name, unique to this test process (two test runs on
+   * one machine, e.g. a build tree and a clean clone, must not share output files).
+   */
+  inline std::string temporary_path(const std::string &name)
+  {
+    return (std::filesystem::temp_directory_path() /
+            ("musculus-" + std::to_string(::getpid()) + "-" + name))
+      .string();
   }
 
   /// Runs a shell command (stderr joined to stdout), returns its exit status and its output.

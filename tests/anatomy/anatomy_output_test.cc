@@ -2,6 +2,7 @@
 #include "anatomy/anatomy_output.h"
 #include "anatomy/fibre_embedding.h"
 #include "anatomy_test_support.h"
+#include "approx.h"
 
 #include <gtest/gtest.h>
 
@@ -35,9 +36,8 @@ namespace
 // VTK's parametric coordinates of point k) or the cell data are missing.
 TEST(AnatomyOutput, MeshVtuHex27)
 {
-  const MuscleMesh m = musculus::testing::ta_mesh();
-  const std::string file =
-    (std::filesystem::temp_directory_path() / "musculus_ta_mesh.vtu").string();
+  const MuscleMesh m     = musculus::testing::ta_mesh();
+  const std::string file = musculus::testing::temporary_path("ta_mesh.vtu");
   write_mesh_vtu(m, file);
   const std::string text = read_all(file);
   EXPECT_NE(text.find("NumberOfCells=\"39\""), std::string::npos);
@@ -80,8 +80,7 @@ TEST(AnatomyOutput, FibresVtpPolylines)
   FibreSet set    = embed_fibres(m, options);
   for (unsigned int f = 0; f < set.fibres.size(); ++f)
     set.fibres[f].motor_unit = f % 7;
-  const std::string file =
-    (std::filesystem::temp_directory_path() / "musculus_fibres.vtp").string();
+  const std::string file = musculus::testing::temporary_path("fibres.vtp");
   write_fibres_vtp(set, file, 4);
   const std::string text = read_all(file);
   EXPECT_EQ(text.rfind("<?xml", 0), 0u);

@@ -1,6 +1,7 @@
 // Tests of `musculus motor-units` (SPEC.md sections 1-3) through the command line: the files it
 // writes, their consistency with each other and with summary.json, determinism by seed, and bad
 // inputs.
+#include "approx.h"
 #include "io/csv.h"
 
 #include <approx.h>
@@ -23,7 +24,7 @@ namespace
 
   std::string output_dir(const std::string &name)
   {
-    const auto dir = fs::temp_directory_path() / ("musculus_test_motor_units_" + name);
+    const fs::path dir = musculus::testing::temporary_path("motor-units-" + name);
     fs::remove_all(dir);
     return dir.string();
   }

@@ -1,3 +1,4 @@
+#include "approx.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 
@@ -8,10 +9,7 @@
 
 namespace
 {
-  std::string temporary_path(const std::string &name)
-  {
-    return (std::filesystem::temp_directory_path() / ("musculus_test_" + name)).string();
-  }
+  using musculus::testing::temporary_path;
 
   void write_text(const std::string &path, const std::string &text)
   {

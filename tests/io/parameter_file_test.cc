@@ -1,4 +1,5 @@
 #include "app/all_parameters.h"
+#include "approx.h"
 #include "io/input_error.h"
 #include "io/parameter_file.h"
 
@@ -12,7 +13,7 @@ namespace
 {
   std::string write_prm(const std::string &name, const std::string &text)
   {
-    const auto path = (std::filesystem::temp_directory_path() / ("musculus_test_" + name)).string();
+    const std::string path = musculus::testing::temporary_path(name);
     std::ofstream(path) << text;
     return path;
   }

@@ -1,5 +1,6 @@
 // The .vtp writer against the VTK XML format: the arrays must be found at their stated offsets in
 // the appended block, each with its byte count, or ParaView reads garbage.
+#include "approx.h"
 #include "io/vtk_polydata.h"
 
 #include <gtest/gtest.h>
@@ -34,13 +35,12 @@ namespace
 TEST(VtkPolydata, ArraysAreWhereTheHeaderSays)
 {
   musculus::io::Polylines lines;
-  lines.points       = {0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 0, 1, 5};
-  lines.line_ends    = {3, 5};
-  lines.point_fields = {{"V", {-80, -20, 30, -80, -79}}};
-  lines.line_codes   = {{"MU", {1, 2}}};
-  lines.line_fields  = {{"arc_length", {2.0, 5.0}}};
-  const std::string file =
-    (std::filesystem::temp_directory_path() / "musculus_polylines_test.vtp").string();
+  lines.points           = {0, 0, 0, 1, 0, 0, 2, 0, 0, 0, 1, 0, 0, 1, 5};
+  lines.line_ends        = {3, 5};
+  lines.point_fields     = {{"V", {-80, -20, 30, -80, -79}}};
+  lines.line_codes       = {{"MU", {1, 2}}};
+  lines.line_fields      = {{"arc_length", {2.0, 5.0}}};
+  const std::string file = musculus::testing::temporary_path("polylines_test.vtp");
   musculus::io::write_polylines_vtp(lines, file);
   const std::string text = read_all(file);
   EXPECT_NE(text.find("NumberOfPoints=\"5\""), std::string::npos);
@@ -69,11 +69,10 @@ TEST(VtkPolydata, ArraysAreWhereTheHeaderSays)
 TEST(VtkPolydata, FieldOfTheWrongLengthIsRefused)
 {
   musculus::io::Polylines lines;
-  lines.points       = {0, 0, 0, 1, 0, 0};
-  lines.line_ends    = {2};
-  lines.point_fields = {{"V", {1.0}}};
-  const std::string file =
-    (std::filesystem::temp_directory_path() / "musculus_polylines_bad.vtp").string();
+  lines.points           = {0, 0, 0, 1, 0, 0};
+  lines.line_ends        = {2};
+  lines.point_fields     = {{"V", {1.0}}};
+  const std::string file = musculus::testing::temporary_path("polylines_bad.vtp");
   std::filesystem::remove(file);
   EXPECT_THROW(musculus::io::write_polylines_vtp(lines, file), std::logic_error);
   EXPECT_FALSE(std::filesystem::exists(file)) << "a refused file must not be left behind";

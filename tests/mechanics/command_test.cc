@@ -15,7 +15,7 @@ namespace
 {
   std::string output_dir(const std::string &name)
   {
-    const auto dir = std::filesystem::temp_directory_path() / ("musculus_mechanics_" + name);
+    const std::filesystem::path dir = musculus::testing::temporary_path("mechanics-" + name);
     std::filesystem::remove_all(dir);
     return dir.string();
   }
