@@ -350,14 +350,22 @@ namespace musculus::fiber
             cell_step(t, h, stim);
             diffusion_step(h);
           }
-        for (unsigned int i = 0; i < n; ++i)
+        for (unsigned int b = 0; b < n_blocks; ++b)
           {
-            const double slope = (V[i] - v_old[i]) / h;
-            if (!std::isfinite(slope))
-              throw SolverError("membrane potential is not finite at node " + std::to_string(i) +
-                                " (x = " + number(position(i)) + " mm) at t = " + number(t + h) +
-                                " ms; reduce Fibres/Time step");
-            detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
+            // A latent block that caught up changed by block_span of reaction in this step: its
+            // rate of change is that over the longer span (dividing by h would show a catch-up as
+            // a spurious upstroke to the detectors).
+            const double span = std::max(h, block_span[b]);
+            for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
+              {
+                const double slope = (V[i] - v_old[i]) / span;
+                if (!std::isfinite(slope))
+                  throw SolverError("membrane potential is not finite at node " +
+                                    std::to_string(i) + " (x = " + number(position(i)) +
+                                    " mm) at t = " + number(t + h) +
+                                    " ms; reduce Fibres/Time step");
+                detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
+              }
           }
         classify_blocks(h);
         count_action_potentials();
@@ -383,19 +391,29 @@ namespace musculus::fiber
     const double *V = state(v_index);
     const bool mr   = multirate();
     double max_rate = 0;
+    block_rate.resize(n_blocks);
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
-        const unsigned int begin = block_begin[b], end = block_begin[b + 1];
         double change = 0;
-        for (unsigned int i = begin; i < end; ++i)
+        for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
           change = std::max(change, std::abs(V[i] - v_old[i]));
         // A latent block's V changed by the diffusion of this step plus, if it caught up, the
         // reaction of block_span: divide by the longer of the two.
-        const double rate = change / std::max(h, block_span[b]);
-        max_rate          = std::max(max_rate, rate);
-        block_latent[b]   = mr && rate < fibre_spec.numerics.rest_threshold;
+        block_rate[b] = change / std::max(h, block_span[b]);
+        max_rate      = std::max(max_rate, block_rate[b]);
+      }
+    const NumericalSettings &num = fibre_spec.numerics;
+    for (unsigned int b = 0; b < n_blocks; ++b)
+      {
+        // Next to an upstroke (a neighbour faster than the upstroke threshold) a block wakes
+        // before the foot of the action potential reaches it: a latent block would let V rise
+        // by diffusion for up to Rest time step without its sodium current, and the front would
+        // cross the block boundary in steps (seen as double upstrokes there at Rest threshold 5).
+        const bool near_upstroke = (b > 0 && block_rate[b - 1] > num.upstroke_threshold) ||
+                                   (b + 1 < n_blocks && block_rate[b + 1] > num.upstroke_threshold);
+        block_latent[b] = mr && block_rate[b] < num.rest_threshold && !near_upstroke;
         if (block_latent[b])
-          stats.latent_node_steps += end - begin;
+          stats.latent_node_steps += block_begin[b + 1] - block_begin[b];
       }
     last_max_slope = max_rate;
   }

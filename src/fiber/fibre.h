@@ -185,6 +185,7 @@ namespace musculus::fiber
     std::vector<unsigned char> block_latent, block_stimulated;
     std::vector<double> block_pending; ///< reaction time not yet applied (ms)
     std::vector<double> block_span;    ///< reaction time applied in the last step (ms)
+    std::vector<double> block_rate;    ///< max |dV/dt| of the last step (mV/ms)
     FibreStatistics stats;
     std::unique_ptr<ReferenceIntegrator> reference;
   };

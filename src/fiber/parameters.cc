@@ -131,12 +131,12 @@ namespace musculus::fiber
       "splitting steps this long. Equal to Time step switches it off. Half the stability "
       "bound of the explicit part of Shorten's scheme (src/fiber/README.md).");
     prm.declare_entry("Rest threshold",
-                      "1",
+                      "5",
                       Patterns::Double(0),
                       "max |dV/dt| (mV/ms) below which a block of a fibre (or the whole fibre) "
-                      "counts as quiescent: well below the upstroke (hundreds of mV/ms) and the "
-                      "fast repolarization; at 1 mV/ms the latent blocks change A_2 by 1e-5 of "
-                      "its peak (src/fiber/README.md).");
+                      "counts as quiescent: far below the upstroke (hundreds of mV/ms); at 5 mV/ms "
+                      "the latent blocks change A_2 by 1e-4 of its peak, less than the error of "
+                      "the splitting itself (src/fiber/README.md).");
     prm.declare_entry("Reference relative tolerance",
                       "1e-6",
                       Patterns::Double(0),

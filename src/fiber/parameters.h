@@ -84,7 +84,7 @@ namespace musculus::fiber
     double rest_time_step = 0.01;
     /// A block or fibre is quiescent when no stimulus is near and max |dV/dt| is below this
     /// (mV/ms).
-    double rest_threshold = 1;
+    double rest_threshold = 5;
     double reference_rtol = 1e-6; ///< CVODE relative tolerance
     double reference_atol = 1e-7; ///< CVODE absolute tolerance (state units)
     /// dV/dt above which a node is in an upstroke (mV/ms); its maximum marks the upstroke time.

@@ -73,11 +73,13 @@ TEST(ShortenFibre, CellStepStableDuringPropagation)
 // Latent blocks (Rest time step > Time step: quiescent blocks of 32 nodes take cell steps of Rest
 // time step) follow the fibre that steps every node at every splitting step: a 16 mm fibre, two
 // firings 20 ms apart, 40 ms in the coupled driver's 1 ms increments, both types. Measured (fast /
-// slow): max |A_2 - A_2 full| 5.2e-5 / 4.9e-6 of the peak, CV within 5e-7, V within 3e-4 / 5e-4 mV
-// at the end; 57 % / 31 % of the node-steps latent, 0.66 / 0.83 times the cell node-steps. Wrong
-// if a latent block never caught up its reaction time or caught up the wrong length (A_2 and V
-// would lag by up to 20 ms of recovery), if a block stayed latent as the action potential arrived
-// (a node would miss it), or if blocks were never latent.
+// slow): max |A_2 - A_2 full| 6.1e-5 / 3.9e-5 of the peak, CV within 1e-7 / 1.1e-6, V within
+// 3e-4 / 5e-4 mV at the end; 60 % / 45 % of the node-steps latent, 0.64 / 0.74 times the cell
+// node-steps. Wrong if a latent block never caught up its reaction time or caught up the wrong
+// length (A_2 and V would lag by up to 20 ms of recovery), if a block stayed latent as the action
+// potential arrived (without the wake-up next to an upstroke, Rest threshold 5 gave double
+// upstrokes at block boundaries and CV 3.14 instead of 1.89 m/s for the second firing), or if
+// blocks were never latent.
 TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
 {
   for (const std::string type : {"fast", "slow"})
