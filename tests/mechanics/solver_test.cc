@@ -83,7 +83,11 @@ TEST(MechanicsSolver, UniaxialStretchMatchesAnalyticNominalStress)
           auto mesh = make_block_mesh(Point<3>(1, 1, 1), {{1, 1, 1}});
           if (!fibres)
             mesh.elements[0].fibre.axis = -1;
-          QuasiStaticSolver solver(mesh, c, settings());
+          // The state is exact in the discrete space: converge far below the displacement check
+          // (at the default tolerance 1e-10 the iterate may stop at about 1e-10 mm from it).
+          SolverSettings tight   = settings();
+          tight.newton_tolerance = 1e-13;
+          QuasiStaticSolver solver(mesh, c, tight);
           uniaxial_conditions(solver, lambda);
           solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
           solver.solve();
