@@ -1,5 +1,6 @@
 #include "io/progress.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <unistd.h>
 
@@ -38,11 +39,26 @@ namespace musculus::io
   void Progress::update(const double t, const std::string &extra)
   {
     const double wall = elapsed();
+    if (!started)
+      {
+        // A resumed run starts at its checkpoint's time, not at 0.
+        started     = true;
+        window_wall = wall;
+        window_t = t_first = t;
+      }
+    if (wall - window_wall >= 20.0 && t > window_t)
+      {
+        recent_rate = (wall - window_wall) / (t - window_t);
+        window_wall = wall;
+        window_t    = t;
+      }
     if (!terminal && wall - last_print < log_interval)
       return;
     last_print            = wall;
     const double fraction = t_end > 0 ? t / t_end : 1.0;
-    const double left     = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
+    const double left     = recent_rate >= 0 ? recent_rate * std::max(0.0, t_end - t)
+                            : t > t_first    ? wall * std::max(0.0, t_end - t) / (t - t_first)
+                                             : 0.0;
     std::fprintf(stderr,
                  "%s%s: t = %.1f / %.1f ms (%3.0f%%), wall %s, left ~%s%s%s%s",
                  terminal ? "\r" : "",
