@@ -127,6 +127,7 @@ namespace musculus::fiber
           block_stimulated[b] = 1;
     block_pending.assign(n_blocks, 0.0);
     block_span.assign(n_blocks, 0.0);
+    block_rate.assign(n_blocks, 0.0);
   }
 
   Fibre::~Fibre()                            = default;
@@ -278,8 +279,8 @@ namespace musculus::fiber
         if (!std::isfinite(state(s)[i]))
           throw SolverError("state " + cell_model->state_info()[s].name +
                             " is not finite at node " + std::to_string(i) +
-                            " (x = " + number(position(i)) + " mm) by t = " + number(t) +
-                            " ms; reduce Fibres/Cell time step");
+                            " (x = " + number(position(i)) + " mm) by t = " + number(t) + " ms; " +
+                            step_advice());
   }
 
   void Fibre::advance_uniform(const double t_end)
@@ -356,18 +357,20 @@ namespace musculus::fiber
             // rate of change is that over the longer span (dividing by h would show a catch-up as
             // a spurious upstroke to the detectors).
             const double span = std::max(h, block_span[b]);
+            double max_slope  = 0;
             for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
               {
                 const double slope = (V[i] - v_old[i]) / span;
                 if (!std::isfinite(slope))
                   throw SolverError("membrane potential is not finite at node " +
                                     std::to_string(i) + " (x = " + number(position(i)) +
-                                    " mm) at t = " + number(t + h) +
-                                    " ms; reduce Fibres/Time step");
+                                    " mm) at t = " + number(t + h) + " ms; " + step_advice());
                 detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
+                max_slope = std::max(max_slope, std::abs(slope));
               }
+            block_rate[b] = max_slope;
           }
-        classify_blocks(h);
+        classify_blocks();
         count_action_potentials();
         t += h;
         ++stats.steps;
@@ -386,22 +389,10 @@ namespace musculus::fiber
     return num.rest_time_step > num.time_step * (1 + 1e-9);
   }
 
-  void Fibre::classify_blocks(const double h)
+  void Fibre::classify_blocks()
   {
-    const double *V = state(v_index);
-    const bool mr   = multirate();
-    double max_rate = 0;
-    block_rate.resize(n_blocks);
-    for (unsigned int b = 0; b < n_blocks; ++b)
-      {
-        double change = 0;
-        for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
-          change = std::max(change, std::abs(V[i] - v_old[i]));
-        // A latent block's V changed by the diffusion of this step plus, if it caught up, the
-        // reaction of block_span: divide by the longer of the two.
-        block_rate[b] = change / std::max(h, block_span[b]);
-        max_rate      = std::max(max_rate, block_rate[b]);
-      }
+    const bool mr                = multirate();
+    last_max_slope               = *std::max_element(block_rate.begin(), block_rate.end());
     const NumericalSettings &num = fibre_spec.numerics;
     for (unsigned int b = 0; b < n_blocks; ++b)
       {
@@ -415,7 +406,14 @@ namespace musculus::fiber
         if (block_latent[b])
           stats.latent_node_steps += block_begin[b + 1] - block_begin[b];
       }
-    last_max_slope = max_rate;
+  }
+
+  std::string Fibre::step_advice() const
+  {
+    return multirate() ? "reduce Fibres/Cell time step, or Fibres/Rest time step (the cell step of "
+                         "quiescent parts, " +
+                           number(fibre_spec.numerics.rest_time_step) + " ms)"
+                       : "reduce Fibres/Cell time step";
   }
 
   void Fibre::react(const unsigned int begin,

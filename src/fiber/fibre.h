@@ -150,8 +150,11 @@ namespace musculus::fiber
     void catch_up_all();
     /// Whether latent blocks are in use (Rest time step > Time step on the fast path).
     bool multirate() const;
-    /// Updates each block's activity from the last step's change of V (v_old -> V over h).
-    void classify_blocks(double h);
+    /// Updates each block's activity from block_rate, the last step's max |dV/dt| per block.
+    void classify_blocks();
+    /// Which step to reduce when a state is not finite (names Rest time step if latent blocks are
+    /// on).
+    std::string step_advice() const;
     /// One diffusion step of length dt.
     void diffusion_step(double dt);
     /// Whether every node's state equals node 0's (then diffusion is zero and one cell suffices).
