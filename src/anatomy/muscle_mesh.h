@@ -27,6 +27,39 @@ namespace musculus::anatomy
     unsigned int face;    ///< deal.II face number: 2*axis + (0 at xi=0, 1 at xi=1)
   };
 
+  /// An edge of an element: the line where its faces @p face and @p other_face meet (deal.II face
+  /// numbers with different normal axes, face / 2 != other_face / 2).
+  struct ElementEdge
+  {
+    unsigned int element;    ///< index into MuscleMesh::elements
+    unsigned int face;       ///< deal.II face number: 2*axis + (0 at xi=0, 1 at xi=1)
+    unsigned int other_face; ///< the second face through the edge
+  };
+
+  /**
+   * The path of force from the fibres to the bones (SPEC.md section 7, force transmission): the
+   * fibres pull on their origins and on the aponeurosis; the aponeurosis is continuous with the
+   * distal tendon, whose end is the insertion. The mechanics holds the origins, represents the
+   * aponeurosis and tendon as a stiff fibre-reinforced membrane on the aponeurosis faces and holds
+   * (or displaces) the insertion; the tendon force is the reaction at the insertion.
+   *
+   * Each physical face appears once (an internal face is listed from one of its two elements).
+   */
+  struct ForcePath
+  {
+    /// Faces where the fibres that do not end on the aponeurosis attach (bone, interosseous
+    /// membrane, fascia): held fixed in an isometric run. Boundary or internal faces.
+    std::vector<ElementFace> origins;
+    /// The aponeurosis (internal faces between the compartments, or faces on the surface where the
+    /// tendon runs), continuous with the distal tendon.
+    std::vector<ElementFace> aponeurosis;
+    /// The insertion: the tendon's end, as edges of aponeurosis faces (held fixed in an isometric
+    /// run, displaced along the tendon's line of action in a force-length study).
+    std::vector<ElementEdge> insertion;
+    /// True when the mesh names no force path (then only the end-face attachments are available).
+    bool empty() const { return origins.empty() && aponeurosis.empty() && insertion.empty(); }
+  };
+
   /// One tri-quadratic hexahedron (27 nodes, SPEC.md section 1).
   struct Element
   {
@@ -99,6 +132,8 @@ namespace musculus::anatomy
     std::array<std::vector<ElementFace>, 2> attachments;
     /// Names of the two attachments (e.g. {"distal", "proximal"}).
     std::array<std::string, 2> attachment_names{{"first", "second"}};
+    /// Origins, aponeurosis and insertion (SPEC.md section 7); empty if the mesh names none.
+    ForcePath force_path;
     /// neighbours[e][f]: what lies across face f of element e (filled by finalize_mesh()).
     std::vector<std::array<FaceNeighbour, 6>> neighbours;
     std::shared_ptr<dealii::Triangulation<3>> triangulation;
