@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <sstream>
 
 #ifndef MUSCULUS_TOOLS_DIR
@@ -119,15 +120,29 @@ namespace musculus::app
       io::create_directories(dir);
 
       const anatomy::MuscleMesh mesh = make_mesh(all, options.parameters.filename);
+      // The generated block is a verification geometry without aponeurosis: held at its ends.
+      if (p.mesh_source == "block")
+        settings.transmission = mechanics::ForceTransmission::end_faces;
       mechanics::QuasiStaticSolver solver(mesh, constants, settings, comm);
       solver.set_attachment_displacement(p.prescribed_displacement_mm);
       if (root)
-        std::cout << "musculus mechanics: " << mesh.source << ", " << solver.n_active_cells()
-                  << " cells, " << solver.n_dofs() << " DoFs (Q2-Q1), "
-                  << dealii::Utilities::MPI::n_mpi_processes(comm) << " process(es); muscle length "
-                  << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
-                  << " mm, attachment areas " << solver.attachment_area(0) << ", "
-                  << solver.attachment_area(1) << " mm^2" << std::endl;
+        {
+          std::cout << "musculus mechanics: " << mesh.source << ", " << solver.n_active_cells()
+                    << " cells, " << solver.n_dofs() << " DoFs (Q2-Q1), "
+                    << dealii::Utilities::MPI::n_mpi_processes(comm) << " process(es); ";
+          if (settings.transmission == mechanics::ForceTransmission::end_faces)
+            std::cout << "end faces held, muscle length "
+                      << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
+                      << " mm, attachment areas " << solver.attachment_area(0) << ", "
+                      << solver.attachment_area(1) << " mm^2" << std::endl;
+          else
+            std::cout << p.force_transmission << ": insertion " << solver.attachment_area(0)
+                      << " mm of edge, origins " << solver.attachment_area(1)
+                      << " mm^2, aponeurosis " << solver.aponeurosis_area()
+                      << " mm^2, insertion to origins' centroid "
+                      << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
+                      << " mm" << std::endl;
+        }
 
       // The resting force (SPEC.md section 8: results are reported as force and force above rest):
       // the force with alpha = 0 under the same boundary conditions, i.e. the passive force of the
@@ -193,8 +208,21 @@ namespace musculus::app
         return;
       // Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
       // each length; active = total - passive. Lengths relative to the centroid distance of the
-      // attachments.
-      const double length = solver.attachment_centroid(0).distance(solver.attachment_centroid(1));
+      // end-face attachments, or with a force path to the muscle's extent along the tendon's line
+      // of action (the belly length; the insertion moves by (stretch - 1) times it).
+      double length = solver.attachment_centroid(0).distance(solver.attachment_centroid(1));
+      if (settings.transmission != mechanics::ForceTransmission::end_faces)
+        {
+          double low = std::numeric_limits<double>::max(), high = -low;
+          for (const auto &element : mesh.elements)
+            for (const auto &node : element.nodes)
+              {
+                const double s = node * solver.line_of_action();
+                low            = std::min(low, s);
+                high           = std::max(high, s);
+              }
+          length = high - low;
+        }
       std::vector<std::vector<double>> rows;
       for (const double stretch : p.force_length_stretches)
         {

@@ -3,6 +3,7 @@
 add_library(musculus_mechanics STATIC
   parameters.cc
   material.cc
+  aponeurosis.cc
   geometry.cc
   solver.cc
 )

@@ -1,5 +1,7 @@
 #include "mechanics/parameters.h"
 
+#include "io/input_error.h"
+
 #include <deal.II/base/utilities.h>
 
 namespace musculus::mechanics
@@ -32,9 +34,12 @@ namespace musculus::mechanics
       "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
     prm.declare_entry(
       "Sigma ten ff",
-      "0.03",
+      "0.25",
       Patterns::Double(),
-      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0). SPEC.md sections 7, 8.");
+      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0): the specific tension of "
+      "human "
+      "muscle, 250 +- 19 kN/m^2 (Narici, Landoni & Minetti 1992, Eur J Appl Physiol 65:438); the "
+      "seed prints 0.03 (scenarios/published-parameters.prm). SPEC.md sections 7, 8.");
     prm.declare_entry(
       "Optimal stretch",
       "1",
@@ -123,8 +128,46 @@ namespace musculus::mechanics
     prm.declare_entry("Prescribed displacement",
                       "0",
                       Patterns::Double(),
-                      "Displacement of the second attachment along the line of action (mm; > 0 "
-                      "lengthens); 0: isometric. SPEC.md section 7.");
+                      "Displacement of the insertion (with end faces: of the second attachment) "
+                      "along the line of action (mm; > 0 lengthens); 0: isometric. SPEC.md section "
+                      "7.");
+    prm.declare_entry(
+      "Force transmission",
+      "tendon",
+      Patterns::Selection("tendon|rigid insertion|end faces"),
+      "How force gets from the fibres to the bones (SPEC.md section 7): tendon = the origins held, "
+      "the aponeurosis and tendon an elastic membrane on the aponeurosis faces, the insertion (the "
+      "tendon's end) held; the tendon force is the reaction at the insertion. rigid insertion = "
+      "the "
+      "whole aponeurosis moves with the tendon's end (verification). end faces = the two end faces "
+      "of the long axis held (the attachments; no aponeurosis). The faces come from the Anatomy "
+      "subsection or the mesh file's physical groups.");
+    prm.declare_entry(
+      "Aponeurosis thickness",
+      "1",
+      Patterns::Double(),
+      "Thickness t of the aponeurosis and tendon sheet (mm, > 0); its stiffness per "
+      "width is t times the moduli. SPEC.md section 7.");
+    prm.declare_entry(
+      "Tendon modulus",
+      "1200",
+      Patterns::Double(),
+      "Young's modulus Y_t of the sheet's collagen along the tendon's line of action "
+      "(MPa, > 0): human tibialis anterior tendon 1.2 GPa at maximal load (Maganaris "
+      "& Paul 1999, J Physiol 521:307). SPEC.md section 7.");
+    prm.declare_entry(
+      "Aponeurosis sheet modulus",
+      "12",
+      Patterns::Double(),
+      "Isotropic in-plane modulus Y_s of the sheet across the collagen and in shear "
+      "(MPa, > 0; a choice: 1 % of the tendon modulus). SPEC.md section 7.");
+    prm.declare_entry("Tendon line of action",
+                      "",
+                      Patterns::List(Patterns::Double(), 0, 3),
+                      "Unit vector (x, y, z) of the tendon's line of action, from the insertion "
+                      "towards the origins; empty: from the insertion's centroid to the origins' "
+                      "centroid. Sets the collagen direction of the sheet and the reported force "
+                      "component. SPEC.md section 7.");
 
     prm.declare_entry(
       "Mesh",
@@ -190,8 +233,17 @@ namespace musculus::mechanics
     max_step_halvings          = prm.get_integer("Max step halvings");
     line_search                = prm.get_bool("Line search");
     prescribed_displacement_mm = prm.get_double("Prescribed displacement");
-    mesh_source                = prm.get("Mesh");
-    block_size_mm              = doubles(prm.get("Block size"));
+    force_transmission         = prm.get("Force transmission");
+    aponeurosis_thickness_mm   = prm.get_double("Aponeurosis thickness");
+    tendon_modulus_MPa         = prm.get_double("Tendon modulus");
+    sheet_modulus_MPa          = prm.get_double("Aponeurosis sheet modulus");
+    line_of_action             = doubles(prm.get("Tendon line of action"));
+    if (!line_of_action.empty() && line_of_action.size() != 3)
+      throw InputError("Mechanics/Tendon line of action: expected three numbers (x, y, z) or "
+                       "nothing, got " +
+                       std::to_string(line_of_action.size()));
+    mesh_source   = prm.get("Mesh");
+    block_size_mm = doubles(prm.get("Block size"));
     block_elements.clear();
     for (const int n : dealii::Utilities::string_to_int(
            dealii::Utilities::split_string_list(prm.get("Block elements"))))

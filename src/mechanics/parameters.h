@@ -16,11 +16,11 @@ namespace musculus::mechanics
   struct MechanicsParameters
   {
     // Material (SPEC.md section 7)
-    double c1_kPa         = 6.352e-10;                             ///< Mooney-Rivlin c1 (kPa)
-    double c2_kPa         = 3.627;                                 ///< Mooney-Rivlin c2 (kPa)
-    double sigma_pass_MPa = 0.03;                                  ///< sigma_pass^ff (MPa)
-    double sigma_ten_MPa  = 0.03;                                  ///< sigma_ten^ff (MPa)
-    double lambda_opt     = 1.0;                                   ///< optimal fibre stretch
+    double c1_kPa         = 6.352e-10; ///< Mooney-Rivlin c1 (kPa)
+    double c2_kPa         = 3.627;     ///< Mooney-Rivlin c2 (kPa)
+    double sigma_pass_MPa = 0.03;      ///< sigma_pass^ff (MPa)
+    double sigma_ten_MPa = 0.25; ///< sigma_ten^ff (MPa): human specific tension, Narici et al. 1992
+    double lambda_opt    = 1.0;  ///< optimal fibre stretch
     std::vector<double> f_active_coefficients{-6.25, 12.5, -5.25}; ///< a2, a1, a0 of f_active(x)
     double f_active_min_x  = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
     double f_active_max_x  = 1.4;  ///< f_active = 0 above this x
@@ -44,8 +44,14 @@ namespace musculus::mechanics
     unsigned int max_step_halvings     = 6;
     bool line_search                   = true;
 
-    // Boundary conditions
-    double prescribed_displacement_mm = 0.0; ///< of the second attachment along the line of action
+    // Boundary conditions and force transmission (SPEC.md section 7)
+    double prescribed_displacement_mm =
+      0.0; ///< of the insertion (or second end face), > 0 lengthens
+    std::string force_transmission  = "tendon"; ///< "tendon", "rigid insertion" or "end faces"
+    double aponeurosis_thickness_mm = 1.0;      ///< sheet thickness of aponeurosis and tendon
+    double tendon_modulus_MPa       = 1200.0;   ///< along the collagen (Maganaris & Paul 1999)
+    double sheet_modulus_MPa        = 12.0;     ///< isotropic in-plane modulus of the sheet
+    std::vector<double> line_of_action;         ///< tendon's line of action; empty: computed
 
     // Mesh: "anatomy" (the Anatomy subsection: a read mesh or the TA template) or "block"
     // (generated)

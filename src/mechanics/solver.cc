@@ -30,6 +30,7 @@
 #include <array>
 #include <cmath>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace musculus::mechanics
@@ -39,12 +40,37 @@ namespace musculus::mechanics
   SolverSettings SolverSettings::from(const MechanicsParameters &p)
   {
     SolverSettings s;
-    s.refinements           = p.refinements;
-    s.newton_tolerance      = p.newton_tolerance;
-    s.max_newton_iterations = p.max_newton_iterations;
-    s.max_step_halvings     = p.max_step_halvings;
-    s.line_search           = p.line_search;
+    s.refinements                = p.refinements;
+    s.newton_tolerance           = p.newton_tolerance;
+    s.max_newton_iterations      = p.max_newton_iterations;
+    s.max_step_halvings          = p.max_step_halvings;
+    s.line_search                = p.line_search;
+    s.transmission               = force_transmission_from_name(p.force_transmission);
+    s.aponeurosis.thickness      = p.aponeurosis_thickness_mm;
+    s.aponeurosis.tendon_modulus = p.tendon_modulus_MPa;
+    s.aponeurosis.sheet_modulus  = p.sheet_modulus_MPa;
+    s.aponeurosis.check();
+    if (!p.line_of_action.empty())
+      {
+        const Tensor<1, 3> line({p.line_of_action[0], p.line_of_action[1], p.line_of_action[2]});
+        if (!(line.norm() > 0.0))
+          throw InputError("Mechanics/Tendon line of action: expected a non-zero vector (three "
+                           "numbers) or nothing (SPEC.md section 7)");
+        s.line_of_action = line / line.norm();
+      }
     return s;
+  }
+
+  ForceTransmission force_transmission_from_name(const std::string &name)
+  {
+    if (name == "tendon")
+      return ForceTransmission::tendon;
+    if (name == "rigid insertion")
+      return ForceTransmission::rigid_insertion;
+    if (name == "end faces")
+      return ForceTransmission::end_faces;
+    throw InputError("Mechanics/Force transmission = '" + name +
+                     "': expected tendon, rigid insertion or end faces (SPEC.md section 7)");
   }
 
   namespace
@@ -91,6 +117,65 @@ namespace musculus::mechanics
       return box;
     }
 
+    /// Whether element coordinates @p xi lie on element face @p face (2 axis + side).
+    bool on_face(const Point<3> &xi, const unsigned int face)
+    {
+      return std::abs(xi[face / 2] - double(face % 2)) < 1e-10;
+    }
+
+    /// Element coordinates of in-face coordinates (a, b) on @p face (the other two axes in
+    /// increasing order).
+    Point<3> face_point(const unsigned int face, const double a, const double b)
+    {
+      Point<3> xi;
+      const unsigned int axis = face / 2;
+      xi[axis]                = face % 2;
+      xi[axis == 0 ? 1 : 0]   = a;
+      xi[axis == 2 ? 1 : 2]   = b;
+      return xi;
+    }
+
+    /// Area (mm^2) and first moment (mm^3) of an element face on the exact tri-quadratic
+    /// geometry, by a 4 x 4 Gauss rule.
+    std::pair<double, Tensor<1, 3>> face_moments(const anatomy::Element &element,
+                                                 const unsigned int face)
+    {
+      const QGauss<2> rule(4);
+      const unsigned int axis = face / 2, a = (axis == 0 ? 1 : 0), b = (axis == 2 ? 1 : 2);
+      double area = 0;
+      Tensor<1, 3> moment;
+      for (unsigned int q = 0; q < rule.size(); ++q)
+        {
+          const Point<3> xi    = face_point(face, rule.point(q)[0], rule.point(q)[1]);
+          const Tensor<2, 3> J = element_jacobian(element, xi);
+          const double dA      = cross_product_3d(transpose(J)[a], transpose(J)[b]).norm();
+          area += rule.weight(q) * dA;
+          moment += rule.weight(q) * dA * element_point(element, xi);
+        }
+      return {area, moment};
+    }
+
+    /// Length (mm) and first moment (mm^2) of the element edge where faces @p f and @p g meet.
+    std::pair<double, Tensor<1, 3>>
+    edge_moments(const anatomy::Element &element, const unsigned int f, const unsigned int g)
+    {
+      const QGauss<1> rule(4);
+      const unsigned int along = 3 - f / 2 - g / 2;
+      double length            = 0;
+      Tensor<1, 3> moment;
+      for (unsigned int q = 0; q < rule.size(); ++q)
+        {
+          Point<3> xi;
+          xi[f / 2]       = f % 2;
+          xi[g / 2]       = g % 2;
+          xi[along]       = rule.point(q)[0];
+          const double dl = transpose(element_jacobian(element, xi))[along].norm();
+          length += rule.weight(q) * dl;
+          moment += rule.weight(q) * dl * element_point(element, xi);
+        }
+      return {length, moment};
+    }
+
     /// A vector function from a std::function displacement (pressure component zero).
     class DisplacementFunction : public Function<3>
     {
@@ -115,7 +200,9 @@ namespace musculus::mechanics
     MPI_Comm comm;
     MuscleMaterial material;
     SolverSettings settings;
+    AponeurosisMaterial membrane_material;
     std::vector<anatomy::Element> elements;
+    anatomy::ForcePath force_path;
     /// Per coarse cell: element coordinates of each deal.II vertex (the cell's map to the element).
     std::vector<std::array<Point<3>, 8>> corner_xi;
     parallel::distributed::Triangulation<3> tria;
@@ -166,9 +253,32 @@ namespace musculus::mechanics
     std::vector<Tensor<1, 3>> a0;
     std::vector<ActiveState> active_target, active_converged, active_now;
 
+    /// Locally owned displacement DoFs of each support, per component (reactions).
     std::array<std::array<IndexSet, 3>, 2> attachment_dofs;
     std::array<Point<3>, 2> centroid;
     std::array<double, 2> area{{0, 0}};
+
+    /// With a force path: the locally relevant displacement DoFs of each support per component
+    /// (0: the insertion, or the whole aponeurosis with a rigid insertion; 1: the origins), held
+    /// at support_shift; disjoint (a DoF of both belongs to support 0).
+    std::array<std::array<std::vector<types::global_dof_index>, 3>, 2> support_dofs;
+    std::array<Tensor<1, 3>, 2> support_shift;
+    /// False after set_dirichlet_conditions(): the given conditions replace the supports.
+    bool use_supports = false;
+    Tensor<1, 3> tendon_line; ///< unit, insertion -> origins
+    double aponeurosis_area = 0;
+
+    /// A quadrature point of the aponeurosis membrane on a face of a locally owned cell.
+    struct MembranePoint
+    {
+      std::array<Tensor<1, 3>, n_u_nodes> grad; ///< Q2 shape gradients in the reference frame
+      Tensor<1, 3> N;                           ///< reference unit normal of the sheet
+      Tensor<1, 3> m0;                          ///< collagen direction (unit, in the sheet)
+      double JxW;                               ///< reference area weight (mm^2)
+    };
+    std::vector<std::vector<MembranePoint>> membrane; // per locally owned cell (order of cells)
+
+    bool has_force_path() const { return settings.transmission != ForceTransmission::end_faces; }
     double total_volume = 0;
     double scale_u = 1, scale_p = 1;
     double norm_u = 0, norm_p = 0;
@@ -182,7 +292,9 @@ namespace musculus::mechanics
         : comm(c)
         , material(constants)
         , settings(s)
+        , membrane_material(s.aponeurosis)
         , elements(mesh.elements)
+        , force_path(mesh.force_path)
         , tria(c)
         , fe(FE_Q<3>(2), 3, FE_Q<3>(1), 1)
         , mapping(2)
@@ -226,10 +338,48 @@ namespace musculus::mechanics
           mesh.triangulation->n_cells(0) != mesh.elements.size())
         throw InputError(where + ": its triangulation must have one coarse cell per element (" +
                          std::to_string(mesh.elements.size()) + " elements)");
-      for (unsigned int k = 0; k < 2; ++k)
-        if (mesh.attachments[k].empty())
-          throw InputError(where + ": has no " + (k == 0 ? "first" : "second") +
-                           " tendon attachment (list of element faces); SPEC.md sections 1 and 7");
+      if (!has_force_path())
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            if (mesh.attachments[k].empty())
+              throw InputError(where + ": has no " + (k == 0 ? "first" : "second") +
+                               " end-face attachment (list of element faces); SPEC.md sections 1 "
+                               "and 7");
+          }
+      else
+        {
+          const auto &path = mesh.force_path;
+          const std::string fix =
+            " (name it in the Anatomy subsection or the mesh file's physical groups, or set "
+            "Mechanics/Force transmission = end faces); SPEC.md section 7";
+          if (path.origins.empty())
+            throw InputError(where + ": names no origins" + fix);
+          if (path.aponeurosis.empty())
+            throw InputError(where + ": names no aponeurosis" + fix);
+          if (path.insertion.empty())
+            throw InputError(where + ": names no insertion (edges of the aponeurosis)" + fix);
+          const auto check_face = [&](const anatomy::ElementFace &face, const std::string &what) {
+            if (face.element >= elements.size() || face.face >= 6)
+              throw InputError(where + ": " + what + " face (element index " +
+                               std::to_string(face.element) + ", face " +
+                               std::to_string(face.face) + ") does not exist (" +
+                               std::to_string(elements.size()) + " elements, faces 0..5)");
+          };
+          for (const auto &f : path.origins)
+            check_face(f, "origin");
+          for (const auto &f : path.aponeurosis)
+            check_face(f, "aponeurosis");
+          for (const auto &e : path.insertion)
+            {
+              check_face({e.element, e.face}, "insertion");
+              check_face({e.element, e.other_face}, "insertion");
+              if (e.face / 2 == e.other_face / 2)
+                throw InputError(where + ": insertion edge of element " +
+                                 std::to_string(elements[e.element].number) + ": faces " +
+                                 std::to_string(e.face) + " and " + std::to_string(e.other_face) +
+                                 " do not meet in an edge (same axis)");
+            }
+        }
       tria.copy_triangulation(*mesh.triangulation);
       tria.reset_all_manifolds();
       tria.set_all_manifold_ids(numbers::flat_manifold_id);
@@ -260,7 +410,7 @@ namespace musculus::mechanics
                   ": a vertex of the triangulation is none of the element's corner nodes");
             }
         }
-      for (unsigned int k = 0; k < 2; ++k)
+      for (unsigned int k = 0; k < 2 && !has_force_path(); ++k)
         for (const auto &face : mesh.attachments[k])
           {
             const std::string name = "attachment " + std::to_string(k + 1) +
@@ -376,12 +526,18 @@ namespace musculus::mechanics
               }
           }
       total_volume = Utilities::MPI::sum(total_volume, comm);
+      membrane.assign(cells.size(), {});
       active_target.assign(points.size(), ActiveState());
       active_converged = active_now = active_target;
     }
 
     void init_attachments()
     {
+      if (has_force_path())
+        {
+          init_force_path();
+          return;
+        }
       const types::boundary_id ids[2] = {first_attachment_id, second_attachment_id};
       for (unsigned int k = 0; k < 2; ++k)
         for (unsigned int c = 0; c < 3; ++c)
@@ -418,14 +574,177 @@ namespace musculus::mechanics
         }
     }
 
+    /**
+     * The supports of the force path (SPEC.md section 7): centroids and sizes from the exact
+     * geometry of the coarse elements, the DoFs on the insertion's edges (or the whole aponeurosis)
+     * and on the origins' faces, and the membrane's quadrature points on the aponeurosis faces.
+     */
+    void init_force_path()
+    {
+      std::array<Tensor<1, 3>, 2> moment;
+      for (const auto &e : force_path.insertion)
+        {
+          const auto [length, m] = edge_moments(elements[e.element], e.face, e.other_face);
+          area[0] += length;
+          moment[0] += m;
+        }
+      for (const auto &f : force_path.origins)
+        {
+          const auto [a, m] = face_moments(elements[f.element], f.face);
+          area[1] += a;
+          moment[1] += m;
+        }
+      for (const auto &f : force_path.aponeurosis)
+        aponeurosis_area += face_moments(elements[f.element], f.face).first;
+      for (unsigned int k = 0; k < 2; ++k)
+        centroid[k] = Point<3>(moment[k] / area[k]);
+      tendon_line = settings.line_of_action;
+      if (tendon_line.norm() == 0.0)
+        {
+          tendon_line = centroid[1] - centroid[0];
+          if (!(tendon_line.norm() > 1e-12 * std::cbrt(total_volume)))
+            throw InputError("the insertion's centroid coincides with the origins' centroid: the "
+                             "tendon's line of action is undefined; give Mechanics/Tendon line of "
+                             "action (SPEC.md section 7)");
+          tendon_line /= tendon_line.norm();
+        }
+
+      // Faces and edges per element, so that each cell looks only at its own element's.
+      const bool rigid = settings.transmission == ForceTransmission::rigid_insertion;
+      std::vector<std::vector<unsigned int>> origin_faces(elements.size()),
+        aponeurosis_faces(elements.size());
+      std::vector<std::vector<std::pair<unsigned int, unsigned int>>> insertion_edges(
+        elements.size());
+      for (const auto &f : force_path.origins)
+        origin_faces[f.element].push_back(f.face);
+      for (const auto &f : force_path.aponeurosis)
+        aponeurosis_faces[f.element].push_back(f.face);
+      for (const auto &e : force_path.insertion)
+        insertion_edges[e.element].emplace_back(e.face, e.other_face);
+
+      std::array<std::array<std::set<types::global_dof_index>, 3>, 2> dofs;
+      std::vector<types::global_dof_index> cell_dofs(fe.n_dofs_per_cell());
+      const auto &q2 = fe.base_element(0);
+      for (const auto &cell : dof_handler.active_cell_iterators())
+        {
+          if (cell->is_artificial())
+            continue;
+          const SubBox box     = sub_box(cell);
+          const unsigned int e = box.coarse;
+          if (origin_faces[e].empty() && aponeurosis_faces[e].empty() && insertion_edges[e].empty())
+            continue;
+          cell->get_dof_indices(cell_dofs);
+          for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+            {
+              const auto [component, node] = fe.system_to_component_index(i);
+              if (component >= 3)
+                continue;
+              const Point<3> xi = element_xi(box, q2.unit_support_point(node));
+              bool insertion    = false;
+              for (const auto &[f, g] : insertion_edges[e])
+                insertion = insertion || (on_face(xi, f) && on_face(xi, g));
+              if (rigid)
+                for (const unsigned int f : aponeurosis_faces[e])
+                  insertion = insertion || on_face(xi, f);
+              bool origin = false;
+              for (const unsigned int f : origin_faces[e])
+                origin = origin || on_face(xi, f);
+              if (insertion)
+                dofs[0][component].insert(cell_dofs[i]);
+              else if (origin)
+                dofs[1][component].insert(cell_dofs[i]);
+            }
+        }
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          // A DoF reached from another element's cell as an origin may be the insertion's too.
+          for (const auto dof : dofs[0][c])
+            dofs[1][c].erase(dof);
+          for (unsigned int k = 0; k < 2; ++k)
+            {
+              support_dofs[k][c].assign(dofs[k][c].begin(), dofs[k][c].end());
+              attachment_dofs[k][c] = IndexSet(dof_handler.n_dofs());
+              for (const auto dof : dofs[k][c])
+                if (owned.is_element(dof))
+                  attachment_dofs[k][c].add_index(dof);
+              attachment_dofs[k][c].compress();
+            }
+        }
+      if (Utilities::MPI::sum(support_dofs[0][0].size(), comm) == 0)
+        throw InputError("the insertion holds no displacement DoF (SPEC.md section 7)");
+      use_supports = true;
+
+      // The membrane: Q2 shape gradients at the quadrature points of every face of an owned cell
+      // on an aponeurosis face (a refined coarse face has several).
+      if (rigid)
+        return; // the sheet moves rigidly: no strain, no stress
+      QGauss<2> face_quadrature(3);
+      FEFaceValues<3> fv(mapping,
+                         fe,
+                         face_quadrature,
+                         update_gradients | update_JxW_values | update_normal_vectors);
+      const FEValuesExtractors::Vector u_ex(0);
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        {
+          const SubBox box = sub_box(cells[c]);
+          for (const unsigned int F : aponeurosis_faces[box.coarse])
+            for (const unsigned int f : cells[c]->face_indices())
+              {
+                bool on = true;
+                for (unsigned int v = 0; v < 4; ++v)
+                  on = on && on_face(element_xi(box,
+                                                GeometryInfo<3>::unit_cell_vertex(
+                                                  GeometryInfo<3>::face_to_cell_vertices(f, v))),
+                                     F);
+                if (!on)
+                  continue;
+                fv.reinit(cells[c], f);
+                for (unsigned int q = 0; q < face_quadrature.size(); ++q)
+                  {
+                    MembranePoint point;
+                    for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
+                      {
+                        const auto [component, node] = fe.system_to_component_index(i);
+                        if (component == 0)
+                          point.grad[node] = fv.shape_grad_component(i, q, 0);
+                      }
+                    point.N              = fv.normal_vector(q);
+                    const Tensor<1, 3> m = tendon_line - (tendon_line * point.N) * point.N;
+                    if (!(m.norm() > 1e-3))
+                      throw InputError(
+                        "aponeurosis face of element " +
+                        std::to_string(elements[box.coarse].number) +
+                        " is normal to the tendon's line of action: its collagen direction (the "
+                        "line "
+                        "projected into the sheet) is undefined (SPEC.md section 7)");
+                    point.m0  = m / m.norm();
+                    point.JxW = fv.JxW(q);
+                    membrane[c].push_back(point);
+                  }
+              }
+        }
+    }
+
     Tensor<1, 3> line() const
     {
+      if (has_force_path())
+        return tendon_line;
       const Tensor<1, 3> d = centroid[1] - centroid[0];
       return d / d.norm();
     }
 
     void set_isometric(const double displacement)
     {
+      if (has_force_path())
+        {
+          // Lengthening moves the insertion away from the origins.
+          conditions       = {};
+          use_supports     = true;
+          support_shift[0] = -displacement * line();
+          support_shift[1] = Tensor<1, 3>();
+          make_constraints();
+          return;
+        }
       DirichletCondition first, second;
       first.boundary_id  = first_attachment_id;
       second.boundary_id = second_attachment_id;
@@ -454,6 +773,12 @@ namespace musculus::mechanics
                                                    dirichlet_targets,
                                                    ComponentMask(mask));
         }
+      if (use_supports)
+        for (unsigned int k : {1u, 0u}) // the insertion's values win on a shared DoF
+          for (unsigned int c = 0; c < 3; ++c)
+            for (const auto dof : support_dofs[k][c])
+              if (relevant.is_element(dof))
+                dirichlet_targets[dof] = support_shift[k][c];
       if (pin_pressure)
         {
           const types::global_dof_index first =
@@ -525,6 +850,65 @@ namespace musculus::mechanics
       std::array<std::array<double, n_u_nodes>, 3> g;
       double D[3][3][3][3], X[3][3][3][3];
 
+      // The displacement terms of one quadrature point with shape gradients g, deformation
+      // gradient F, stress S, tangent dS/dC and weight w: R_(a,i) += int (F S)_iA dN_a/dX_A and
+      // K_(a,i)(b,k) += int dN_a/dX_A D_iAkB dN_b/dX_B + delta_ik grad N_a . S grad N_b with
+      // D_iAkB = F_iI (2 dS/dC)_IAJB F_kJ. The volume law and the aponeurosis membrane share it.
+      const auto add_displacement_terms = [&](const Tensor<2, 3> &F,
+                                              const SymmetricTensor<2, 3> &S_point,
+                                              const SymmetricTensor<4, 3> &dS_dC,
+                                              const double w) {
+        const Tensor<2, 3> P = F * Tensor<2, 3>(S_point);
+        for (unsigned int a = 0; a < n_u_nodes; ++a)
+          for (unsigned int i = 0; i < 3; ++i)
+            r_u[3 * a + i] += (P[i][0] * g[0][a] + P[i][1] * g[1][a] + P[i][2] * g[2][a]) * w;
+        if (!with_matrix)
+          return;
+        for (unsigned int I = 0; I < 3; ++I)
+          for (unsigned int A = 0; A < 3; ++A)
+            for (unsigned int J = 0; J < 3; ++J)
+              for (unsigned int B = 0; B < 3; ++B)
+                D[I][A][J][B] = 2.0 * dS_dC[I][A][J][B];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int A = 0; A < 3; ++A)
+            for (unsigned int J = 0; J < 3; ++J)
+              for (unsigned int B = 0; B < 3; ++B)
+                X[i][A][J][B] =
+                  F[i][0] * D[0][A][J][B] + F[i][1] * D[1][A][J][B] + F[i][2] * D[2][A][J][B];
+        for (unsigned int i = 0; i < 3; ++i)
+          for (unsigned int A = 0; A < 3; ++A)
+            for (unsigned int k = 0; k < 3; ++k)
+              for (unsigned int B = 0; B < 3; ++B)
+                D[i][A][k][B] =
+                  (X[i][A][0][B] * F[k][0] + X[i][A][1][B] * F[k][1] + X[i][A][2][B] * F[k][2]) * w;
+        const Tensor<2, 3> S = w * Tensor<2, 3>(S_point);
+        for (unsigned int a = 0; a < n_u_nodes; ++a)
+          {
+            // h[i][k][B] = dN_a/dX_A D_iAkB (+ delta_ik (S grad N_a)_B).
+            double h[3][3][3];
+            for (unsigned int i = 0; i < 3; ++i)
+              for (unsigned int k = 0; k < 3; ++k)
+                for (unsigned int B = 0; B < 3; ++B)
+                  h[i][k][B] =
+                    g[0][a] * D[i][0][k][B] + g[1][a] * D[i][1][k][B] + g[2][a] * D[i][2][k][B];
+            for (unsigned int B = 0; B < 3; ++B)
+              {
+                const double Sg = S[B][0] * g[0][a] + S[B][1] * g[1][a] + S[B][2] * g[2][a];
+                for (unsigned int i = 0; i < 3; ++i)
+                  h[i][i][B] += Sg;
+              }
+            double *K_a = &K_uu[a * 9 * n_u_nodes];
+            for (unsigned int ik = 0; ik < 9; ++ik)
+              {
+                const double h0 = h[ik / 3][ik % 3][0], h1 = h[ik / 3][ik % 3][1],
+                             h2 = h[ik / 3][ik % 3][2];
+                double *K       = K_a + ik * n_u_nodes;
+                for (unsigned int b = 0; b <= a; ++b)
+                  K[b] += h0 * g[0][b] + h1 * g[1][b] + h2 * g[2][b];
+              }
+          }
+      };
+
       std::size_t point = 0;
       bool inverted     = false;
       for (std::size_t c = 0; c < cells.size(); ++c)
@@ -558,70 +942,35 @@ namespace musculus::mechanics
               const auto st =
                 material.evaluate(symmetrize(transpose(F) * F), a0[point], p, active_now[point]);
               const double w = cell.JxW[q];
-              // R_(a,i) = int (F S)_iA dN_a/dX_A (S : sym(F^T grad v) for v = N_a e_i).
-              const Tensor<2, 3> P = F * Tensor<2, 3>(st.S);
-              for (unsigned int a = 0; a < n_u_nodes; ++a)
-                for (unsigned int i = 0; i < 3; ++i)
-                  r_u[3 * a + i] += (P[i][0] * g[0][a] + P[i][1] * g[1][a] + P[i][2] * g[2][a]) * w;
+              add_displacement_terms(F, st.S, st.dS_dC, w);
               for (unsigned int b = 0; b < n_p_nodes; ++b)
                 r_p[b] -= unit_values[q][b] * (st.J - 1.0) * w;
               if (!with_matrix)
                 continue;
-
-              // K_(a,i)(b,k) = int dN_a/dX_A D_iAkB dN_b/dX_B + delta_ik grad N_a . S grad N_b with
-              // D_iAkB = F_iI (2 dS/dC)_IAJB F_kJ; K_(a,i)(p,b) = int (F dS/dp)_iA dN_a/dX_A N_b.
-              for (unsigned int I = 0; I < 3; ++I)
-                for (unsigned int A = 0; A < 3; ++A)
-                  for (unsigned int J = 0; J < 3; ++J)
-                    for (unsigned int B = 0; B < 3; ++B)
-                      D[I][A][J][B] = 2.0 * st.dS_dC[I][A][J][B];
-              for (unsigned int i = 0; i < 3; ++i)
-                for (unsigned int A = 0; A < 3; ++A)
-                  for (unsigned int J = 0; J < 3; ++J)
-                    for (unsigned int B = 0; B < 3; ++B)
-                      X[i][A][J][B] =
-                        F[i][0] * D[0][A][J][B] + F[i][1] * D[1][A][J][B] + F[i][2] * D[2][A][J][B];
-              for (unsigned int i = 0; i < 3; ++i)
-                for (unsigned int A = 0; A < 3; ++A)
-                  for (unsigned int k = 0; k < 3; ++k)
-                    for (unsigned int B = 0; B < 3; ++B)
-                      D[i][A][k][B] = (X[i][A][0][B] * F[k][0] + X[i][A][1][B] * F[k][1] +
-                                       X[i][A][2][B] * F[k][2]) *
-                                      w;
-              const Tensor<2, 3> S  = w * Tensor<2, 3>(st.S);
+              // K_(a,i)(p,b) = int (F dS/dp)_iA dN_a/dX_A N_b.
               const Tensor<2, 3> Fp = w * F * Tensor<2, 3>(st.dS_dp);
               for (unsigned int a = 0; a < n_u_nodes; ++a)
-                {
-                  // h[i][k][B] = dN_a/dX_A D_iAkB (+ delta_ik (S grad N_a)_B).
-                  double h[3][3][3];
-                  for (unsigned int i = 0; i < 3; ++i)
-                    for (unsigned int k = 0; k < 3; ++k)
-                      for (unsigned int B = 0; B < 3; ++B)
-                        h[i][k][B] = g[0][a] * D[i][0][k][B] + g[1][a] * D[i][1][k][B] +
-                                     g[2][a] * D[i][2][k][B];
-                  for (unsigned int B = 0; B < 3; ++B)
-                    {
-                      const double Sg = S[B][0] * g[0][a] + S[B][1] * g[1][a] + S[B][2] * g[2][a];
-                      for (unsigned int i = 0; i < 3; ++i)
-                        h[i][i][B] += Sg;
-                    }
-                  double *K_a = &K_uu[a * 9 * n_u_nodes];
-                  for (unsigned int ik = 0; ik < 9; ++ik)
-                    {
-                      const double h0 = h[ik / 3][ik % 3][0], h1 = h[ik / 3][ik % 3][1],
-                                   h2 = h[ik / 3][ik % 3][2];
-                      double *K       = K_a + ik * n_u_nodes;
-                      for (unsigned int b = 0; b <= a; ++b)
-                        K[b] += h0 * g[0][b] + h1 * g[1][b] + h2 * g[2][b];
-                    }
-                  for (unsigned int i = 0; i < 3; ++i)
-                    {
-                      const double Fpg =
-                        Fp[i][0] * g[0][a] + Fp[i][1] * g[1][a] + Fp[i][2] * g[2][a];
-                      for (unsigned int b = 0; b < n_p_nodes; ++b)
-                        K_up[(3 * a + i) * n_p_nodes + b] += Fpg * unit_values[q][b];
-                    }
-                }
+                for (unsigned int i = 0; i < 3; ++i)
+                  {
+                    const double Fpg = Fp[i][0] * g[0][a] + Fp[i][1] * g[1][a] + Fp[i][2] * g[2][a];
+                    for (unsigned int b = 0; b < n_p_nodes; ++b)
+                      K_up[(3 * a + i) * n_p_nodes + b] += Fpg * unit_values[q][b];
+                  }
+            }
+          // The aponeurosis membrane on this cell's faces (SPEC.md section 7).
+          for (const MembranePoint &m : membrane[c])
+            {
+              Tensor<2, 3> F = unit_symmetric_tensor<3>();
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                for (unsigned int k = 0; k < 3; ++k)
+                  {
+                    g[k][a] = m.grad[a][k];
+                    for (unsigned int i = 0; i < 3; ++i)
+                      F[i][k] += local[u_dof[a][i]] * m.grad[a][k];
+                  }
+              const MembraneStress st =
+                membrane_material.evaluate(symmetrize(transpose(F) * F), m.N, m.m0);
+              add_displacement_terms(F, st.S, st.dS_dC, m.JxW);
             }
           for (unsigned int a = 0; a < n_u_nodes; ++a)
             for (unsigned int i = 0; i < 3; ++i)
@@ -898,7 +1247,8 @@ namespace musculus::mechanics
   void
   QuasiStaticSolver::set_dirichlet_conditions(const std::vector<DirichletCondition> &conditions)
   {
-    impl->conditions = conditions;
+    impl->conditions   = conditions;
+    impl->use_supports = false;
     impl->make_constraints();
   }
 
@@ -962,6 +1312,22 @@ namespace musculus::mechanics
     return forces;
   }
 
+  Tensor<1, 3> QuasiStaticSolver::boundary_force(const types::boundary_id boundary_id) const
+  {
+    Tensor<1, 3> f;
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        std::vector<bool> mask(4, false);
+        mask[c] = true;
+        const IndexSet dofs =
+          DoFTools::extract_boundary_dofs(impl->dof_handler, ComponentMask(mask), {boundary_id}) &
+          impl->owned;
+        for (const auto dof : dofs)
+          f[c] -= impl->full_residual[dof];
+      }
+    return Utilities::MPI::sum(f, impl->comm);
+  }
+
   Tensor<1, 3> QuasiStaticSolver::line_of_action() const
   {
     return impl->line();
@@ -975,6 +1341,11 @@ namespace musculus::mechanics
   double QuasiStaticSolver::attachment_area(const unsigned int k) const
   {
     return impl->area.at(k);
+  }
+
+  double QuasiStaticSolver::aponeurosis_area() const
+  {
+    return impl->aponeurosis_area;
   }
 
   double QuasiStaticSolver::volume() const

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "anatomy/muscle_mesh.h"
+#include "mechanics/aponeurosis.h"
 #include "mechanics/material.h"
 
 #include <deal.II/base/mpi.h>
@@ -23,9 +24,34 @@ namespace musculus::mechanics
   constexpr dealii::types::boundary_id first_attachment_id  = 100;
   constexpr dealii::types::boundary_id second_attachment_id = 101;
 
+  /**
+   * How the force gets from the fibres to the bones (SPEC.md section 7, force transmission).
+   *  - tendon: the origins of MuscleMesh::force_path are held, the aponeurosis is an
+   *    AponeurosisMaterial membrane on its faces, the insertion (the tendon's end) is held or
+   *    displaced; the tendon force is the reaction at the insertion;
+   *  - rigid_insertion: as tendon, but the whole aponeurosis moves with the tendon's end (held, or
+   *    displaced as one); the force is the reaction on the aponeurosis (verification);
+   *  - end_faces: MuscleMesh::attachments (the end faces of the long axis) held, no aponeurosis.
+   */
+  enum class ForceTransmission
+  {
+    tendon,
+    rigid_insertion,
+    end_faces
+  };
+
+  /// "tendon", "rigid insertion" or "end faces" (the parameter-file names).
+  ForceTransmission force_transmission_from_name(const std::string &name);
+
   /// Numerical settings of the quasi-static solver (subsection "Mechanics").
   struct SolverSettings
   {
+    /// The default of library callers; the parameter file's default is tendon.
+    ForceTransmission transmission = ForceTransmission::end_faces;
+    AponeurosisConstants aponeurosis; ///< used by ForceTransmission::tendon
+    /// Unit vector of the tendon's line of action (from the insertion towards the origins); zero:
+    /// from the insertion's centroid to the origins' centroid. Not used with end faces.
+    dealii::Tensor<1, 3> line_of_action;
     unsigned int refinements           = 0;
     double newton_tolerance            = 1e-10; ///< see QuasiStaticSolver::solve()
     unsigned int max_newton_iterations = 25;
@@ -66,7 +92,11 @@ namespace musculus::mechanics
     StressState stress;
   };
 
-  /// The force the muscle exerts on one attachment (N), SPEC.md section 7.
+  /**
+   * The force the muscle exerts on one support (N), SPEC.md section 7. With a force path, support
+   * 0 is the insertion (the tendon force) and support 1 the origins; with end faces, the two
+   * attachments.
+   */
   struct AttachmentForce
   {
     dealii::Tensor<1, 3> vector;
@@ -131,8 +161,11 @@ namespace musculus::mechanics
     /// Replaces all displacement conditions (none at all: the caller must make the problem well
     /// posed).
     void set_dirichlet_conditions(const std::vector<DirichletCondition> &conditions);
-    /// Isometric ends, the second attachment displaced by @p displacement mm along the line of
-    /// action.
+    /**
+     * Isometric supports, one of them displaced by @p displacement mm along the line of action
+     * (> 0 lengthens the muscle): with end faces the second attachment, with a force path the
+     * insertion (and with a rigid insertion the whole aponeurosis with it).
+     */
     void set_attachment_displacement(double displacement);
     /// Fixes the pressure at one node to @p value (for problems with displacements given
     /// everywhere).
@@ -171,13 +204,24 @@ namespace musculus::mechanics
     /// Linear solves (Newton and chord steps) of the last solve().
     unsigned int n_newton_iterations() const;
 
-    /// The force the muscle exerts on attachments 0 and 1 at the current state.
+    /// The force the muscle exerts on supports 0 and 1 at the current state (see AttachmentForce).
     std::array<AttachmentForce, 2> attachment_forces() const;
-    /// Unit vector from the first attachment's centroid to the second's (reference configuration).
+    /// The force the muscle exerts on the boundary faces with @p boundary_id (N): minus the
+    /// residual summed over their displacement DoFs (meaningful where displacements are given).
+    dealii::Tensor<1, 3> boundary_force(dealii::types::boundary_id boundary_id) const;
+    /**
+     * Unit vector of the line of action (reference configuration): from the first attachment's
+     * centroid to the second's; with a force path from the insertion towards the origins (or
+     * SolverSettings::line_of_action).
+     */
     dealii::Tensor<1, 3> line_of_action() const;
+    /// Centroid of support 0 or 1 (with a force path: the insertion's edges, the origins' faces).
     dealii::Point<3> attachment_centroid(unsigned int attachment) const;
-    double attachment_area(unsigned int attachment) const; ///< mm^2
-    double volume() const;                                 ///< reference, mm^3
+    /// Area (mm^2) of the support's faces; for the insertion's edges their length (mm).
+    double attachment_area(unsigned int attachment) const;
+    /// Reference area of the aponeurosis (mm^2); 0 without a force path.
+    double aponeurosis_area() const;
+    double volume() const; ///< reference, mm^3
 
     /// Solution and stress at the owned Gauss points (order of gauss_points()).
     std::vector<PointValues> point_values() const;
