@@ -1,6 +1,7 @@
 # Meshes (readers, built-in TA template), fibre embedding, motor-unit pool structure (SPEC.md sections 1-3).
 add_library(musculus_anatomy STATIC
   anatomy_output.cc
+  architecture.cc
   exgrid_reader.cc
   fibre_embedding.cc
   given_motor_units.cc

@@ -5,6 +5,8 @@
  * the same boundary conditions, then the second attachment, magnitudes, vectors, alpha, Newton
  * iterations), a ParaView time series, and optionally a force-length study (CSV + PNG).
  */
+#include "anatomy/architecture.h"
+#include "anatomy/fibre_embedding.h"
 #include "anatomy/geometry.h"
 #include "app/commands.h"
 #include "io/atomic_file.h"
@@ -17,6 +19,8 @@
 
 #include <deal.II/base/data_out_base.h>
 #include <deal.II/base/mpi.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -203,6 +207,46 @@ namespace musculus::app
         }
       if (root)
         std::cout << "  wrote " << dir << "/force.csv, mechanics.pvd" << std::endl;
+
+      // The force against the ideal isometric force of the fibres (SPEC.md section 7):
+      // sigma_ten alpha f_active(1) PCSA cos(pennation), PCSA and pennation measured on the fibres
+      // the Anatomy subsection embeds (anatomy/architecture.h).
+      nlohmann::json summary;
+      summary["mesh_source"]        = mesh.source;
+      summary["force_transmission"] = p.mesh_source == "block" ? "end faces" : p.force_transmission;
+      summary["n_dofs"]             = solver.n_dofs();
+      const auto last               = solver.attachment_forces();
+      summary["force_N"]            = last[0].along_line;
+      summary["force_2_N"]          = last[1].along_line;
+      if (p.mesh_source == "anatomy")
+        {
+          const auto fibres = anatomy::embed_fibres(mesh, anatomy::EmbeddingOptions(all.anatomy));
+          const auto architecture = anatomy::fibre_architecture(fibres, solver.line_of_action());
+          const double a_end      = alpha(n_steps * p.time_step_ms);
+          const double ideal      = constants.sigma_ten * a_end *
+                               constants.force_length.active(constants.force_length.lambda_opt) *
+                               architecture.pcsa_cos_pennation();
+          summary["n_fibres"]             = architecture.n_fibres;
+          summary["pcsa_mm2"]             = architecture.pcsa;
+          summary["mean_pennation_deg"]   = architecture.mean_pennation;
+          summary["mean_cos_pennation"]   = architecture.mean_cos_pennation;
+          summary["mean_fibre_length_mm"] = architecture.mean_fibre_length;
+          summary["ideal_force_N"]        = ideal;
+          summary["force_over_ideal"]     = ideal > 0 ? last[0].along_line / ideal : 0.0;
+          if (root)
+            std::cout << "  fibres: " << architecture.n_fibres << ", PCSA "
+                      << architecture.pcsa / 100.0 << " cm^2, mean pennation "
+                      << architecture.mean_pennation << " deg to the line of action; sigma_ten "
+                      << "alpha PCSA cos = " << ideal
+                      << " N; F / that = " << (ideal > 0 ? last[0].along_line / ideal : 0.0)
+                      << std::endl;
+        }
+      if (root)
+        {
+          io::AtomicFile file(dir + "/summary.json");
+          file.stream() << summary.dump(2) << "\n";
+          file.commit();
+        }
 
       if (p.force_length_stretches.empty())
         return;
