@@ -6,6 +6,7 @@ add_library(musculus_anatomy STATIC
   given_motor_units.cc
   geometry.cc
   mesh_readers.cc
+  mesh_writers.cc
   muscle_mesh.cc
   parameters.cc
   motor_unit_parameters.cc
@@ -14,3 +15,6 @@ add_library(musculus_anatomy STATIC
 add_library(musculus::anatomy ALIAS musculus_anatomy)
 musculus_setup_target(musculus_anatomy)
 target_link_libraries(musculus_anatomy musculus::io)
+# The shipped meshes (data/tibialis_anterior.msh): relative mesh files not in the working directory
+# are looked up there, as the app finds tools/.
+set_source_files_properties(geometry.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

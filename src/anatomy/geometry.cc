@@ -1,15 +1,23 @@
 #include "anatomy/geometry.h"
 
+#include "anatomy/fibre_embedding.h"
 #include "anatomy/mesh_readers.h"
 #include "io/input_error.h"
 
 #include <deal.II/base/quadrature_lib.h>
 #include <deal.II/base/symmetric_tensor.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
+#include <tuple>
+
+#ifndef MUSCULUS_DATA_DIR
+#  define MUSCULUS_DATA_DIR "data"
+#endif
 
 namespace musculus::anatomy
 {
@@ -73,10 +81,31 @@ namespace musculus::anatomy
                 mesh.attachments[0].push_back(ElementFace{index, 4});
               if (es == ns - 1)
                 mesh.attachments[1].push_back(ElementFace{index, 5});
+              // Force path (SPEC.md section 7): fibres run +xi1 from the aponeurosis (xi1 = 0 of
+              // the first element of a chain, the plane y = 0, shared by the two compartments: list
+              // it once, from the superficial side) to their origin on the outer surface (xi1 = 1
+              // of the last). The tendon forms from the aponeurosis at the distal end (z = 0).
+              if (ev == 0 && c == 0)
+                mesh.force_path.aponeurosis.push_back(ElementFace{index, 0});
+              if (ev == nv - 1)
+                mesh.force_path.origins.push_back(ElementFace{index, 1});
+              if (ev == 0 && c == 0 && es == 0)
+                mesh.force_path.insertion.push_back(ElementEdge{index, 0, 4});
               mesh.elements.push_back(element);
             }
     finalize_mesh(mesh);
     return mesh;
+  }
+
+  std::array<unsigned int, 3> edge_node_indices(const unsigned int face,
+                                                const unsigned int other_face)
+  {
+    Assert(face < 6 && other_face < 6 && face / 2 != other_face / 2,
+           dealii::ExcMessage("an edge needs two faces with different axes"));
+    const unsigned int a = face / 2, b = other_face / 2, c = 3 - a - b;
+    const unsigned int stride[3] = {1, 3, 9};
+    const unsigned int base      = stride[a] * 2 * (face % 2) + stride[b] * 2 * (other_face % 2);
+    return {{base, base + stride[c], base + 2 * stride[c]}};
   }
 
   dealii::Tensor<1, 3> principal_axis(const MuscleMesh &mesh)
@@ -150,7 +179,206 @@ namespace musculus::anatomy
     return attachments;
   }
 
-  void apply_anatomy_parameters(MuscleMesh &mesh, const AnatomyParameters &parameters)
+  namespace
+  {
+    /// The sorted global node numbers of the edge of @p element between faces @p face and
+    /// @p other_face: the same for every element that holds the edge.
+    std::array<unsigned int, 3>
+    edge_key(const Element &element, const unsigned int face, const unsigned int other_face)
+    {
+      std::array<unsigned int, 3> key;
+      const auto local = edge_node_indices(face, other_face);
+      for (unsigned int n = 0; n < 3; ++n)
+        key[n] = element.node_numbers[local[n]];
+      std::sort(key.begin(), key.end());
+      return key;
+    }
+
+    /// A physical face, the same from both elements that share it: (element, face) of the one with
+    /// the lower index.
+    std::pair<unsigned int, unsigned int> physical_face(const MuscleMesh &mesh,
+                                                        const ElementFace &f)
+    {
+      const FaceNeighbour &across = mesh.neighbours[f.element][f.face];
+      if (!across.at_boundary() && across.element < f.element)
+        return {across.element, across.face};
+      return {f.element, f.face};
+    }
+
+    /// @p faces with every physical face once (the first listing kept).
+    std::vector<ElementFace> unique_faces(const MuscleMesh &mesh,
+                                          const std::vector<ElementFace> &faces)
+    {
+      std::set<std::pair<unsigned int, unsigned int>> seen;
+      std::vector<ElementFace> unique;
+      for (const ElementFace &f : faces)
+        if (seen.insert(physical_face(mesh, f)).second)
+          unique.push_back(f);
+      return unique;
+    }
+
+    /// True if face @p face of @p element is a start or end face of its fibres.
+    bool is_fibre_end_face(const Element &element, const unsigned int face)
+    {
+      return element.fibre.is_muscle() && static_cast<int>(face / 2) == element.fibre.axis;
+    }
+
+    std::string face_string(const MuscleMesh &mesh, const ElementFace &f)
+    {
+      return std::to_string(mesh.elements[f.element].number) + " " + face_name(f.face);
+    }
+
+    /// InputError (naming @p what) unless some face of @p aponeurosis is a start or end face of a
+    /// muscle element's fibres, seen from either element of the face.
+    void check_touches_fibres(const MuscleMesh &mesh,
+                              const std::vector<ElementFace> &aponeurosis,
+                              const std::string &what)
+    {
+      std::string listed;
+      for (const ElementFace &f : aponeurosis)
+        {
+          if (is_fibre_end_face(mesh.elements[f.element], f.face))
+            return;
+          const FaceNeighbour &across = mesh.neighbours[f.element][f.face];
+          if (!across.at_boundary() &&
+              is_fibre_end_face(mesh.elements[across.element], across.face))
+            return;
+          listed += (listed.empty() ? "" : ", ") + face_string(mesh, f);
+        }
+      throw InputError(what + ": the aponeurosis touches no fibre: none of its faces (" + listed +
+                       ") is a start or end face of a muscle element's fibres (the face of its "
+                       "fibre axis)");
+    }
+
+    /// The faces of a parameter entry as ElementFaces, each physical face once.
+    std::vector<ElementFace>
+    faces_of_entry(const MuscleMesh &mesh,
+                   const std::vector<std::pair<unsigned int, unsigned int>> &numbers,
+                   const std::string &entry)
+    {
+      std::vector<ElementFace> faces;
+      for (const auto &[number, face] : numbers)
+        {
+          const unsigned int e = find_element_index(mesh, number);
+          if (e == static_cast<unsigned int>(-1))
+            throw InputError("Anatomy/" + entry + ": element " + std::to_string(number) +
+                             " (face " + face_name(face) + ") is not in the mesh " + mesh.source);
+          faces.push_back(ElementFace{e, face});
+        }
+      return unique_faces(mesh, faces);
+    }
+
+    /**
+     * The edges @p edges re-expressed on the aponeurosis faces they border, each once; InputError
+     * naming @p what, the element and faces if one is no edge of an aponeurosis face.
+     */
+    std::vector<ElementEdge> insertion_on_aponeurosis(const MuscleMesh &mesh,
+                                                      const std::vector<ElementEdge> &edges,
+                                                      const std::vector<ElementFace> &aponeurosis,
+                                                      const std::string &what)
+    {
+      std::map<std::array<unsigned int, 3>, ElementEdge> aponeurosis_edges;
+      for (const ElementFace &f : aponeurosis)
+        for (unsigned int g = 0; g < 6; ++g)
+          if (g / 2 != f.face / 2)
+            aponeurosis_edges.emplace(edge_key(mesh.elements[f.element], f.face, g),
+                                      ElementEdge{f.element, f.face, g});
+      std::set<std::array<unsigned int, 3>> seen;
+      std::vector<ElementEdge> insertion;
+      for (const ElementEdge &edge : edges)
+        {
+          const auto key = edge_key(mesh.elements[edge.element], edge.face, edge.other_face);
+          const auto it  = aponeurosis_edges.find(key);
+          if (it == aponeurosis_edges.end())
+            throw InputError(what + ": the edge between faces " + face_name(edge.face) + " and " +
+                             face_name(edge.other_face) + " of element " +
+                             std::to_string(mesh.elements[edge.element].number) +
+                             " is not an edge of an aponeurosis face (the insertion is the "
+                             "tendon's end, on the aponeurosis)");
+          if (seen.insert(key).second)
+            insertion.push_back(it->second);
+        }
+      return insertion;
+    }
+  } // namespace
+
+  std::vector<ElementEdge> detect_insertion(const MuscleMesh &mesh,
+                                            const std::vector<ElementFace> &aponeurosis,
+                                            const double tolerance,
+                                            const bool upper_end)
+  {
+    if (aponeurosis.empty())
+      return {};
+    const dealii::Tensor<1, 3> axis = principal_axis(mesh);
+    double lowest = 1e300, highest = -1e300;
+    std::map<std::array<unsigned int, 3>, std::vector<ElementEdge>> edges;
+    for (const ElementFace &f : aponeurosis)
+      {
+        const Element &element = mesh.elements[f.element];
+        for (const unsigned int n : face_node_indices(f.face))
+          {
+            lowest  = std::min(lowest, element.nodes[n] * axis);
+            highest = std::max(highest, element.nodes[n] * axis);
+          }
+        for (unsigned int g = 0; g < 6; ++g)
+          if (g / 2 != f.face / 2)
+            edges[edge_key(element, f.face, g)].push_back(ElementEdge{f.element, f.face, g});
+      }
+    const double band = tolerance * (highest - lowest);
+    std::vector<ElementEdge> insertion;
+    for (const auto &[key, list] : edges)
+      if (list.size() == 1)
+        {
+          const ElementEdge &edge = list.front();
+          const double position =
+            mesh.elements[edge.element].nodes[edge_node_indices(edge.face, edge.other_face)[1]] *
+            axis;
+          if (upper_end ? position >= highest - band : position <= lowest + band)
+            insertion.push_back(edge);
+        }
+    if (insertion.empty())
+      throw InputError(mesh.source + ": no border edge of the aponeurosis lies at its " +
+                       (upper_end ? "upper" : "lower") +
+                       " end along the principal axis; raise 'Anatomy/Attachment tolerance', "
+                       "set 'Anatomy/Insertion end', or give 'Anatomy/Insertion' explicitly");
+    // Keep the order of the aponeurosis faces (the map orders by node numbers).
+    std::sort(insertion.begin(), insertion.end(), [](const ElementEdge &a, const ElementEdge &b) {
+      return std::tie(a.element, a.face, a.other_face) < std::tie(b.element, b.face, b.other_face);
+    });
+    return insertion;
+  }
+
+  ForcePath detect_force_path(const MuscleMesh &mesh,
+                              const double tolerance,
+                              const bool upper_end,
+                              const double max_kink_angle)
+  {
+    ForcePath path;
+    std::vector<ElementFace> shared;
+    for (const auto &chain : fibre_chains(mesh, max_kink_angle))
+      {
+        const FibreAxis &first = mesh.elements[chain.front()].fibre;
+        const FibreAxis &last  = mesh.elements[chain.back()].fibre;
+        for (const ElementFace f :
+             {ElementFace{chain.front(), 2u * first.axis + (first.reversed ? 1 : 0)},
+              ElementFace{chain.back(), 2u * last.axis + (last.reversed ? 0 : 1)}})
+          {
+            const FaceNeighbour &across = mesh.neighbours[f.element][f.face];
+            if (!across.at_boundary() && mesh.elements[across.element].fibre.is_muscle())
+              shared.push_back(f);
+            else
+              path.origins.push_back(f);
+          }
+      }
+    path.aponeurosis = unique_faces(mesh, shared);
+    path.origins     = unique_faces(mesh, path.origins);
+    path.insertion   = detect_insertion(mesh, path.aponeurosis, tolerance, upper_end);
+    return path;
+  }
+
+  void apply_anatomy_parameters(MuscleMesh &mesh,
+                                const AnatomyParameters &parameters,
+                                const FileAnatomy &file)
   {
     const auto index_of = [&](const unsigned int number, const std::string &entry) {
       const unsigned int e = find_element_index(mesh, number);
@@ -159,32 +387,42 @@ namespace musculus::anatomy
                          " is not in the mesh " + mesh.source);
       return e;
     };
-    // Muscle elements and fibre directions.
-    std::vector<bool> muscle(mesh.elements.size(), parameters.all_muscle);
-    for (const unsigned int number : parameters.muscle_elements)
-      muscle[index_of(number, "Muscle elements")] = true;
-    for (unsigned int e = 0; e < mesh.elements.size(); ++e)
-      mesh.elements[e].fibre =
-        muscle[e] ? FibreAxis{parameters.fibre_direction.axis, parameters.fibre_direction.reversed}
-                  : FibreAxis{-1, false};
-    for (const auto &[numbers, direction] : parameters.fibre_directions)
-      for (const unsigned int number : numbers)
-        {
-          const unsigned int e = index_of(number, "Fibre direction");
-          if (!muscle[e])
-            throw InputError("Anatomy/Fibre direction: element " + std::to_string(number) +
-                             " is given a fibre direction but is not in 'Muscle elements'");
-          mesh.elements[e].fibre = FibreAxis{direction.axis, direction.reversed};
-        }
+    const ForcePath from_file = mesh.force_path;
 
-    // Compartments: every muscle element in exactly one.
-    if (parameters.compartments.empty())
+    // Muscle elements and fibre directions: the parameters', unless they give none and the file
+    // has its own.
+    std::vector<bool> muscle(mesh.elements.size(), parameters.all_muscle);
+    if (!parameters.all_muscle || parameters.fibre_direction_given || !file.fibres)
+      {
+        for (const unsigned int number : parameters.muscle_elements)
+          muscle[index_of(number, "Muscle elements")] = true;
+        for (unsigned int e = 0; e < mesh.elements.size(); ++e)
+          mesh.elements[e].fibre = muscle[e] ? FibreAxis{parameters.fibre_direction.axis,
+                                                         parameters.fibre_direction.reversed}
+                                             : FibreAxis{-1, false};
+        for (const auto &[numbers, direction] : parameters.fibre_directions)
+          for (const unsigned int number : numbers)
+            {
+              const unsigned int e = index_of(number, "Fibre direction");
+              if (!muscle[e])
+                throw InputError("Anatomy/Fibre direction: element " + std::to_string(number) +
+                                 " is given a fibre direction but is not in 'Muscle elements'");
+              mesh.elements[e].fibre = FibreAxis{direction.axis, direction.reversed};
+            }
+      }
+    else
+      for (unsigned int e = 0; e < mesh.elements.size(); ++e)
+        muscle[e] = mesh.elements[e].fibre.is_muscle();
+
+    // Compartments: every muscle element in exactly one (the file's compartment: groups, already
+    // on the elements, unless the parameters give them).
+    if (parameters.compartments.empty() && !file.compartments)
       {
         mesh.compartment_names = {"muscle"};
         for (Element &element : mesh.elements)
           element.compartment = 0;
       }
-    else
+    else if (!parameters.compartments.empty())
       {
         mesh.compartment_names.clear();
         std::vector<int> compartment(mesh.elements.size(), -1);
@@ -214,6 +452,7 @@ namespace musculus::anatomy
 
     // Neighbours are needed for automatic attachments: finalize once without attachments.
     mesh.attachments = {};
+    mesh.force_path  = ForcePath();
     finalize_mesh(mesh);
     if (parameters.attachments.empty())
       {
@@ -236,21 +475,100 @@ namespace musculus::anatomy
               mesh.attachments[a].push_back(ElementFace{e, face});
             }
         }
+
+    // Force path (SPEC.md section 7): parameters, else the file's groups, else detection.
+    const std::string group = mesh.source + ": physical group ";
+    std::optional<ForcePath> detected;
+    const auto detection = [&]() -> const ForcePath & {
+      if (!detected)
+        detected = detect_force_path(mesh,
+                                     parameters.attachment_tolerance,
+                                     parameters.insertion_at_upper_end,
+                                     parameters.max_kink_angle);
+      return *detected;
+    };
+    ForcePath path;
+    bool aponeurosis_named = true;
+    if (!parameters.aponeurosis.empty())
+      {
+        path.aponeurosis = faces_of_entry(mesh, parameters.aponeurosis, "Aponeurosis");
+        check_touches_fibres(mesh, path.aponeurosis, "Anatomy/Aponeurosis");
+      }
+    else if (file.aponeurosis)
+      {
+        path.aponeurosis = unique_faces(mesh, from_file.aponeurosis);
+        check_touches_fibres(mesh, path.aponeurosis, group + "'aponeurosis'");
+      }
+    else
+      {
+        path.aponeurosis  = detection().aponeurosis;
+        aponeurosis_named = false;
+      }
+
+    if (!parameters.origins.empty())
+      path.origins = faces_of_entry(mesh, parameters.origins, "Origins");
+    else if (file.origins)
+      path.origins = unique_faces(mesh, from_file.origins);
+    else
+      path.origins = detection().origins;
+
+    if (!parameters.insertion.empty())
+      {
+        std::vector<ElementEdge> edges;
+        for (const auto &[number, face, other_face] : parameters.insertion)
+          edges.push_back(ElementEdge{index_of(number, "Insertion"), face, other_face});
+        path.insertion =
+          insertion_on_aponeurosis(mesh, edges, path.aponeurosis, "Anatomy/Insertion");
+      }
+    else if (file.insertion)
+      path.insertion = insertion_on_aponeurosis(mesh,
+                                                from_file.insertion,
+                                                path.aponeurosis,
+                                                group + "'insertion'");
+    else if (aponeurosis_named)
+      path.insertion = detect_insertion(mesh,
+                                        path.aponeurosis,
+                                        parameters.attachment_tolerance,
+                                        parameters.insertion_at_upper_end);
+    else
+      path.insertion = detection().insertion;
+    mesh.force_path = path;
     set_triangulation_ids(mesh);
+  }
+
+  std::string data_directory()
+  {
+    return MUSCULUS_DATA_DIR;
+  }
+
+  std::string resolve_mesh_file(const std::string &file, const std::string &base_directory)
+  {
+    const std::filesystem::path path(file);
+    if (path.is_absolute())
+      return file;
+    const std::filesystem::path first =
+      base_directory.empty() ? path : std::filesystem::path(base_directory) / path;
+    if (std::filesystem::exists(first))
+      return first.string();
+    const std::filesystem::path second = std::filesystem::path(data_directory()) / path;
+    if (std::filesystem::exists(second))
+      return second.string();
+    throw InputError(
+      "Anatomy/Mesh file: '" + file + "' is neither in " +
+      (base_directory.empty() ? std::string("the working directory") : "'" + base_directory + "'") +
+      " nor in the project's data directory '" + data_directory() + "'");
   }
 
   MuscleMesh build_muscle_mesh(const AnatomyParameters &parameters,
                                const std::string &mesh_file,
                                const std::string &base_directory)
   {
-    std::string file = mesh_file.empty() ? parameters.mesh_file : mesh_file;
-    if (file.empty())
+    const std::string file = mesh_file.empty() ? parameters.mesh_file : mesh_file;
+    if (AnatomyParameters::is_template(file))
       return build_ta_template(parameters.template_parameters);
-    std::filesystem::path path(file);
-    if (path.is_relative() && !base_directory.empty())
-      path = std::filesystem::path(base_directory) / path;
-    MuscleMesh mesh = read_mesh(path.string());
-    apply_anatomy_parameters(mesh, parameters);
+    FileAnatomy anatomy;
+    MuscleMesh mesh = read_mesh(resolve_mesh_file(file, base_directory), &anatomy);
+    apply_anatomy_parameters(mesh, parameters, anatomy);
     return mesh;
   }
 } // namespace musculus::anatomy

@@ -1,10 +1,12 @@
 #pragma once
 
+#include "anatomy/mesh_readers.h"
 #include "anatomy/muscle_mesh.h"
 #include "anatomy/parameters.h"
 
 #include <deal.II/base/tensor.h>
 
+#include <array>
 #include <string>
 
 /**
@@ -26,27 +28,85 @@ namespace musculus::anatomy
    * volume is \f$V = 2 L_a L_f \sin\alpha\, W (1 - (a+b)/3 + ab/5)\f$, a = 1 - rho_t, b = 1 -
    * rho_w. The two compartments meet at the aponeurosis with opposite xi2 (a rotated interface, as
    * in real meshes). Attachments: "distal" = the xi3 = 0 faces (z near 0), "proximal" = the xi3 = 1
-   * faces. Element numbers 1, 2, ...; the mesh is finalized (checked, with its triangulation).
+   * faces. Force path (SPEC.md section 7): aponeurosis = the xi1 = 0 faces of the superficial
+   * elements on y = 0 (each shared with a deep element, listed once), origins = the xi1 = 1 faces
+   * on the outer surface of both compartments (where the fibres end), insertion = the edges of the
+   * aponeurosis at its distal end z = 0 (faces 0 and 4 of the first superficial elements). Element
+   * numbers 1, 2, ...; the mesh is finalized (checked, with its triangulation).
    */
   MuscleMesh build_ta_template(const TemplateParameters &parameters);
 
   /**
-   * Sets on a read mesh what its file does not carry (SPEC.md section 1): the muscle elements and
-   * their fibre directions, the compartments and the attachments (given, or detect_attachments()),
-   * then calls finalize_mesh(). Element numbers in @p parameters that the mesh lacks are an
-   * InputError.
+   * The 3 local node indices (i + 3j + 9k) of the edge where faces @p face and @p other_face meet
+   * (deal.II face numbers with different axes), in increasing order along the third axis: the two
+   * ends and the midpoint (index 1).
    */
-  void apply_anatomy_parameters(MuscleMesh &mesh, const AnatomyParameters &parameters);
+  std::array<unsigned int, 3> edge_node_indices(unsigned int face, unsigned int other_face);
+
+  /**
+   * Sets on a read mesh what its file does not carry (SPEC.md sections 1 and 7), each from the
+   * parameters if they give it, else from the mesh file (@p file: what read_mesh() found in its
+   * physical groups, already on the mesh), else the default or automatic detection:
+   *  - muscle elements and fibre directions ("Muscle elements", "Fibre direction"; default every
+   *    element, +xi1),
+   *  - compartments (default one, "muscle"),
+   *  - the end-face attachments (given, or detect_attachments()),
+   *  - the force path: "Aponeurosis" and "Origins" (element, face) lists, each physical face kept
+   *    once (from the first element that lists it), and "Insertion" edges, each re-expressed on
+   *    the aponeurosis face it borders (ForcePath::insertion[i].element and .face are an entry of
+   *    ForcePath::aponeurosis); what is neither given nor in the file is detect_force_path().
+   *    With an aponeurosis given but no insertion, the insertion is detect_insertion() on it.
+   * then calls finalize_mesh() and sets the triangulation ids. InputError naming the entry (or the
+   * file and group), the element number and the face for: an element the mesh lacks; an insertion
+   * edge that is not an edge of an aponeurosis face; an aponeurosis none of whose faces is a start
+   * or end face of a muscle element's fibres. Origins may be any faces.
+   */
+  void apply_anatomy_parameters(MuscleMesh &mesh,
+                                const AnatomyParameters &parameters,
+                                const FileAnatomy &file = FileAnatomy());
+
+  /**
+   * The mesh file @p file resolved (SPEC.md section 1): an absolute path as it is; a relative one
+   * against @p base_directory if given, else the current working directory, and if not found there
+   * against the project's data/ directory (data_directory()). InputError naming both places if
+   * the file is in neither.
+   */
+  std::string resolve_mesh_file(const std::string &file, const std::string &base_directory = "");
+
+  /// The project's data/ directory (the source tree's, compiled into the program), holding the
+  /// shipped meshes such as tibialis_anterior.msh.
+  std::string data_directory();
 
   /**
    * The mesh the parameters describe: the file in @p parameters (or @p mesh_file if not empty, e.g.
-   * a command-line --mesh), with apply_anatomy_parameters(); without a file, the template. A
-   * relative file name resolves against @p base_directory if given, else against the current
-   * working directory.
+   * a command-line --mesh) found by resolve_mesh_file(), read with its physical groups and
+   * completed by apply_anatomy_parameters(); "template" (or empty) builds the template.
    */
   MuscleMesh build_muscle_mesh(const AnatomyParameters &parameters,
                                const std::string &mesh_file      = "",
                                const std::string &base_directory = "");
+
+  /**
+   * The force path found automatically on a finalized mesh (SPEC.md section 7): the faces where
+   * fibre chains (fibre_chains() with @p max_kink_angle) start or end, as aponeurosis if the face
+   * is shared with another muscle element (each physical face once), else as origins (boundary or
+   * passive tissue); the insertion is detect_insertion() on that aponeurosis (empty if it is).
+   */
+  ForcePath detect_force_path(const MuscleMesh &mesh,
+                              double tolerance,
+                              bool upper_end,
+                              double max_kink_angle);
+
+  /**
+   * The insertion on the aponeurosis @p aponeurosis: its border edges (edges of exactly one of its
+   * faces, compared by their 3 global node numbers) whose midpoint lies within @p tolerance times
+   * the aponeurosis's extent along principal_axis() of its lowest (or, @p upper_end, highest)
+   * position. InputError if none does (never for an empty aponeurosis: then none is returned).
+   */
+  std::vector<ElementEdge> detect_insertion(const MuscleMesh &mesh,
+                                            const std::vector<ElementFace> &aponeurosis,
+                                            double tolerance,
+                                            bool upper_end);
 
   /// The unit vector of the principal (longest) axis of the mesh's volume, from its second moments.
   dealii::Tensor<1, 3> principal_axis(const MuscleMesh &mesh);

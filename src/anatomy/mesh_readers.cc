@@ -1,5 +1,6 @@
 #include "anatomy/mesh_readers.h"
 
+#include "anatomy/parameters.h"
 #include "io/input_error.h"
 
 #include <algorithm>
@@ -358,7 +359,167 @@ namespace musculus::anatomy
     };
   } // namespace
 
-  MuscleMesh read_gmsh(const std::string &msh_file)
+  namespace
+  {
+    /// An element of a surface or curve physical group: its tag, dimension, nodes and groups.
+    struct GmshGroupElement
+    {
+      long tag;
+      int dimension;
+      std::vector<unsigned long> nodes;
+      std::vector<long> groups;
+    };
+
+    /**
+     * Sets the anatomy the physical groups of a Gmsh file give (read_gmsh()) on @p mesh: fibre
+     * directions and compartments from the volume groups of the hexahedra (@p hex_groups, in the
+     * order of mesh.elements), the force path from the "origins", "aponeurosis" and "insertion"
+     * groups, mapped to element faces and edges by their node numbers.
+     */
+    void read_gmsh_anatomy(
+      MuscleMesh &mesh,
+      const std::vector<std::pair<std::pair<int, long>, std::string>> &physical_names,
+      const std::vector<std::vector<long>> &hex_groups,
+      const std::vector<GmshGroupElement> &group_elements,
+      FileAnatomy *anatomy)
+    {
+      FileAnatomy found;
+      const std::string file = mesh.source;
+      const auto name_of     = [&](const int dimension, const long tag) -> std::string {
+        for (const auto &[key, name] : physical_names)
+          if (key.first == dimension && key.second == tag)
+            return name;
+        return "";
+      };
+      // Compartments in the order of $PhysicalNames.
+      std::vector<std::string> compartment_names;
+      std::map<long, unsigned int> compartment_of_tag;
+      for (const auto &[key, name] : physical_names)
+        if (key.first == 3 && starts_with(name, "compartment:"))
+          {
+            compartment_of_tag[key.second] = compartment_names.size();
+            compartment_names.push_back(trim(name.substr(12)));
+          }
+      for (std::size_t e = 0; e < mesh.elements.size(); ++e)
+        {
+          Element &element = mesh.elements[e];
+          std::string fibre_group, compartment_group;
+          for (const long tag : hex_groups[e])
+            {
+              const std::string name = name_of(3, tag);
+              const std::string where_group =
+                file + ": physical group '" + name + "' (element " + std::to_string(element.number);
+              if (name == "passive" || starts_with(name, "fibres:"))
+                {
+                  if (!fibre_group.empty())
+                    throw InputError(where_group + " is also in '" + fibre_group +
+                                     "'): an element has one fibre direction or is passive");
+                  fibre_group  = name;
+                  found.fibres = true;
+                  if (name == "passive")
+                    element.fibre = FibreAxis{-1, false};
+                  else
+                    {
+                      FibreDirectionEntry direction;
+                      try
+                        {
+                          direction = parse_fibre_direction(name.substr(7), "Fibre direction");
+                        }
+                      catch (const InputError &)
+                        {
+                          throw InputError(where_group +
+                                           "): expected fibres:+xi1, fibres:-xi1, ..., "
+                                           "fibres:+xi3");
+                        }
+                      element.fibre = FibreAxis{direction.axis, direction.reversed};
+                    }
+                }
+              else if (compartment_of_tag.count(tag))
+                {
+                  if (!compartment_group.empty())
+                    throw InputError(where_group + " is also in '" + compartment_group +
+                                     "'): an element is in one compartment");
+                  compartment_group   = name;
+                  element.compartment = compartment_of_tag[tag];
+                }
+            }
+        }
+      if (!compartment_names.empty())
+        {
+          found.compartments     = true;
+          mesh.compartment_names = compartment_names;
+        }
+
+      // Faces by their sorted 9 node numbers (an internal face: the first element's), and the
+      // edges of faces.
+      std::map<std::vector<unsigned long>, ElementFace> faces;
+      for (unsigned int e = 0; e < mesh.elements.size(); ++e)
+        for (unsigned int f = 0; f < 6; ++f)
+          {
+            std::vector<unsigned long> key;
+            for (const unsigned int n : face_node_indices(f))
+              key.push_back(mesh.elements[e].node_numbers[n]);
+            std::sort(key.begin(), key.end());
+            faces.emplace(key, ElementFace{e, f});
+          }
+      const auto group_faces = [&](const std::string &group, std::vector<ElementFace> &list) {
+        bool any = false;
+        for (const GmshGroupElement &g : group_elements)
+          for (const long tag : g.groups)
+            if (g.dimension == 2 && name_of(2, tag) == group)
+              {
+                any                            = true;
+                std::vector<unsigned long> key = g.nodes;
+                std::sort(key.begin(), key.end());
+                const auto it = faces.find(key);
+                if (key.size() != 9 || it == faces.end())
+                  throw InputError(file + ": physical group '" + group + "': quadrangle " +
+                                   std::to_string(g.tag) +
+                                   " is no element face (expected the 9 nodes of a face of a "
+                                   "27-node hexahedron)");
+                list.push_back(it->second);
+              }
+        return any;
+      };
+      found.origins     = group_faces("origins", mesh.force_path.origins);
+      found.aponeurosis = group_faces("aponeurosis", mesh.force_path.aponeurosis);
+
+      std::map<std::vector<unsigned long>, ElementEdge> aponeurosis_edges;
+      for (const ElementFace &f : mesh.force_path.aponeurosis)
+        for (unsigned int g = 0; g < 6; ++g)
+          if (g / 2 != f.face / 2)
+            {
+              // The edge: xi_{face axis} and xi_{g axis} fixed, the third axis running.
+              const unsigned int a = f.face / 2, b = g / 2, c = 3 - a - b;
+              const unsigned int stride[3] = {1, 3, 9};
+              const unsigned int base      = stride[a] * 2 * (f.face % 2) + stride[b] * 2 * (g % 2);
+              std::vector<unsigned long> key;
+              for (unsigned int k = 0; k < 3; ++k)
+                key.push_back(mesh.elements[f.element].node_numbers[base + k * stride[c]]);
+              std::sort(key.begin(), key.end());
+              aponeurosis_edges.emplace(key, ElementEdge{f.element, f.face, g});
+            }
+      for (const GmshGroupElement &g : group_elements)
+        for (const long tag : g.groups)
+          if (g.dimension == 1 && name_of(1, tag) == "insertion")
+            {
+              found.insertion                = true;
+              std::vector<unsigned long> key = g.nodes;
+              std::sort(key.begin(), key.end());
+              const auto it = aponeurosis_edges.find(key);
+              if (key.size() != 3 || it == aponeurosis_edges.end())
+                throw InputError(file + ": physical group 'insertion': line " +
+                                 std::to_string(g.tag) +
+                                 " is no edge of a face of the 'aponeurosis' group (expected the 3 "
+                                 "nodes of such an edge)");
+              mesh.force_path.insertion.push_back(it->second);
+            }
+      if (anatomy != nullptr)
+        *anatomy = found;
+    }
+  } // namespace
+
+  MuscleMesh read_gmsh(const std::string &msh_file, FileAnatomy *anatomy)
   {
     Tokens tokens(msh_file);
     std::map<unsigned long, dealii::Point<3>> nodes;
@@ -366,18 +527,33 @@ namespace musculus::anatomy
     std::vector<std::string> hex_locations;
     double version = 0;
     std::map<int, unsigned int> other_types;
+    // Physical groups: names by (dimension, tag) in file order, the physical tags of each entity
+    // (4.1), and the groups of every element kept (hexahedra, 9-node quadrangles, 3-node lines).
+    std::vector<std::pair<std::pair<int, long>, std::string>> physical_names;
+    std::map<std::pair<int, long>, std::vector<long>> entity_groups;
+    std::vector<std::vector<long>> hex_groups;
+    std::vector<GmshGroupElement> group_elements;
+    const auto dimension_of = [](const long type) { return type == 12 ? 3 : type == 10 ? 2 : 1; };
+    const auto keep_element = [&](const long tag,
+                                  const long type,
+                                  const std::vector<unsigned long> &element_nodes,
+                                  const std::vector<long> &groups) {
+      if (type == 10 || type == 8)
+        group_elements.push_back(GmshGroupElement{tag, dimension_of(type), element_nodes, groups});
+    };
 
     const auto end_section = [&](const std::string &name) {
       const std::string token = tokens.expect("$End" + name);
       if (token != "$End" + name)
         throw InputError(tokens.location() + ": expected $End" + name + ", found '" + token + "'");
     };
-    const auto read_hex = [&](const long tag) {
+    const auto read_hex = [&](const long tag, const std::vector<long> &groups) {
       std::array<unsigned long, 27> gmsh_nodes;
       for (unsigned int g = 0; g < 27; ++g)
         gmsh_nodes[g] = tokens.integer("a node tag of element " + std::to_string(tag));
       hexes.emplace_back(tag, gmsh_nodes);
       hex_locations.push_back(tokens.location());
+      hex_groups.push_back(groups);
     };
 
     for (std::string section = tokens.next(); !section.empty(); section = tokens.next())
@@ -480,20 +656,25 @@ namespace musculus::anatomy
                 tokens.integer("the maximum element tag");
                 for (long b = 0; b < n_blocks; ++b)
                   {
-                    tokens.integer("the entity dimension");
-                    tokens.integer("the entity tag");
+                    const int dimension   = tokens.integer("the entity dimension");
+                    const long entity     = tokens.integer("the entity tag");
                     const long type       = tokens.integer("the element type");
                     const long n          = tokens.integer("the number of elements in the block");
                     const unsigned int nn = n_nodes(type);
+                    const auto it         = entity_groups.find({dimension, entity});
+                    const std::vector<long> groups =
+                      it == entity_groups.end() ? std::vector<long>() : it->second;
                     for (long i = 0; i < n; ++i)
                       {
                         const long tag = tokens.integer("an element tag");
                         if (type == 12)
-                          read_hex(tag);
+                          read_hex(tag, groups);
                         else
                           {
+                            std::vector<unsigned long> element_nodes(nn);
                             for (unsigned int k = 0; k < nn; ++k)
-                              tokens.integer("a node tag");
+                              element_nodes[k] = tokens.integer("a node tag");
+                            keep_element(tag, type, element_nodes, groups);
                             ++other_types[type];
                           }
                       }
@@ -507,20 +688,71 @@ namespace musculus::anatomy
                     const long tag    = tokens.integer("an element tag");
                     const long type   = tokens.integer("the element type");
                     const long n_tags = tokens.integer("the number of tags");
+                    std::vector<long> groups; // 2.2: the first tag is the physical group
                     for (long t = 0; t < n_tags; ++t)
-                      tokens.integer("an element tag value");
+                      {
+                        const long value = tokens.integer("an element tag value");
+                        if (t == 0 && value != 0)
+                          groups.push_back(value);
+                      }
                     const unsigned int nn = n_nodes(type);
                     if (type == 12)
-                      read_hex(tag);
+                      read_hex(tag, groups);
                     else
                       {
+                        std::vector<unsigned long> element_nodes(nn);
                         for (unsigned int k = 0; k < nn; ++k)
-                          tokens.integer("a node tag");
+                          element_nodes[k] = tokens.integer("a node tag");
+                        keep_element(tag, type, element_nodes, groups);
                         ++other_types[type];
                       }
                   }
               }
             end_section("Elements");
+          }
+        else if (section == "$PhysicalNames")
+          {
+            const long n = tokens.integer("the number of physical names");
+            for (long i = 0; i < n; ++i)
+              {
+                const int dimension = tokens.integer("the dimension of a physical group");
+                const long tag      = tokens.integer("the tag of a physical group");
+                // The name is quoted and may contain blanks.
+                std::string name = tokens.expect("the name of a physical group");
+                while (name.size() < 2 || name.back() != '"')
+                  name += " " + tokens.expect("the end of a physical group name");
+                if (name.front() != '"')
+                  throw InputError(tokens.location() +
+                                   ": expected a quoted physical group name, "
+                                   "found " +
+                                   name);
+                physical_names.push_back({{dimension, tag}, name.substr(1, name.size() - 2)});
+              }
+            end_section("PhysicalNames");
+          }
+        else if (section == "$Entities" && version >= 4)
+          {
+            long counts[4];
+            for (long &count : counts)
+              count = tokens.integer("the number of entities");
+            for (int dimension = 0; dimension < 4; ++dimension)
+              for (long i = 0; i < counts[dimension]; ++i)
+                {
+                  const long tag = tokens.integer("an entity tag");
+                  for (int c = 0; c < (dimension == 0 ? 3 : 6); ++c)
+                    tokens.real("an entity bounding box coordinate");
+                  const long n_groups       = tokens.integer("the number of physical tags");
+                  std::vector<long> &groups = entity_groups[{dimension, tag}];
+                  for (long g = 0; g < n_groups; ++g)
+                    groups.push_back(tokens.integer("a physical tag"));
+                  if (dimension > 0)
+                    {
+                      const long n_bounding = tokens.integer("the number of bounding entities");
+                      for (long k = 0; k < n_bounding; ++k)
+                        tokens.integer("a bounding entity tag");
+                    }
+                }
+            end_section("Entities");
           }
         else if (section.size() > 1 && section[0] == '$' && !starts_with(section, "$End"))
           {
@@ -570,18 +802,21 @@ namespace musculus::anatomy
           }
         mesh.elements.push_back(element);
       }
+    read_gmsh_anatomy(mesh, physical_names, hex_groups, group_elements, anatomy);
     return mesh;
   }
 
-  MuscleMesh read_mesh(const std::string &filename)
+  MuscleMesh read_mesh(const std::string &filename, FileAnatomy *anatomy)
   {
+    if (anatomy != nullptr)
+      *anatomy = FileAnatomy();
     const auto dot         = filename.find_last_of('.');
     const std::string ext  = dot == std::string::npos ? "" : filename.substr(dot);
     const std::string stem = dot == std::string::npos ? filename : filename.substr(0, dot);
     if (ext == ".ipnode" || ext == ".ipelem")
       return read_cmiss(stem + ".ipnode", stem + ".ipelem");
     if (ext == ".msh")
-      return read_gmsh(filename);
+      return read_gmsh(filename, anatomy);
     throw InputError(
       "mesh file '" + filename +
       "': unknown format; expected a CMISS .ipnode/.ipelem pair or a Gmsh .msh file");

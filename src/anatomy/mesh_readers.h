@@ -15,6 +15,22 @@
 namespace musculus::anatomy
 {
   /**
+   * What a mesh file says about the anatomy besides the geometry: the Gmsh physical groups of
+   * doc/anatomy.md ("compartment:NAME", "passive", "fibres:+xi1", ..., "origins", "aponeurosis",
+   * "insertion"). read_gmsh() sets fibres and compartments on the mesh's elements and the force
+   * path on MuscleMesh::force_path when the file has them; these flags say which it had, so that
+   * apply_anatomy_parameters() keeps them unless the parameter file overrides them.
+   */
+  struct FileAnatomy
+  {
+    bool fibres       = false; ///< "fibres:..." or "passive" groups: Element::fibre is set
+    bool compartments = false; ///< "compartment:NAME" groups: Element::compartment and names set
+    bool origins      = false; ///< an "origins" group: force_path.origins is set
+    bool aponeurosis  = false; ///< an "aponeurosis" group: force_path.aponeurosis is set
+    bool insertion    = false; ///< an "insertion" group: force_path.insertion is set
+  };
+
+  /**
    * Reads a CMISS mesh: the nodes from @p ipnode_file (node numbers, three coordinates each, no
    * derivatives, no versions) and the elements from @p ipelem_file (27 global node numbers per
    * element, local node index i + 3j + 9k with i along xi1 fastest; element numbers need not be
@@ -23,12 +39,24 @@ namespace musculus::anatomy
   MuscleMesh read_cmiss(const std::string &ipnode_file, const std::string &ipelem_file);
 
   /**
-   * Reads a Gmsh mesh (ASCII format 4.1 or 2.2) and keeps its 27-node hexahedra (element type 12);
-   * other element types (boundary quadrangles, points) are ignored. Gmsh orders the nodes of a
-   * hexahedron as corners, edge midpoints, face centres, centre (gmsh.info, "Node ordering"); they
-   * are renumbered to the lexicographic order of Element::nodes.
+   * Reads a Gmsh mesh (ASCII format 4.1 or 2.2) and keeps its 27-node hexahedra (element type 12).
+   * Gmsh orders the nodes of a hexahedron as corners, edge midpoints, face centres, centre
+   * (gmsh.info, "Node ordering"); they are renumbered to the lexicographic order of
+   * Element::nodes. Element numbers are the Gmsh element tags, node numbers the node tags.
+   *
+   * Physical groups (names in $PhysicalNames; in 4.1 through the $Entities of the elements, in 2.2
+   * the first tag of an element) give the anatomy (doc/anatomy.md): volume groups
+   * "compartment:NAME" (compartments in the order of $PhysicalNames), "passive" (no fibres),
+   * "fibres:+xi1", "fibres:-xi2", ... (the fibre direction of their hexahedra; hexahedra in none
+   * keep +xi1); surface groups "origins" and "aponeurosis" of 9-node quadrangles (type 10), taken
+   * as the element faces with the same 9 nodes (an internal face once, from the first element);
+   * the curve group "insertion" of 3-node lines (type 8), taken as the edges of aponeurosis faces
+   * with the same 3 nodes. Other element types and groups are ignored. A group face or edge that
+   * is no element face (edge of an aponeurosis face), or a hexahedron in two fibre or compartment
+   * groups, is an InputError naming the file and the group. @p anatomy, if given, says which of
+   * these the file had.
    */
-  MuscleMesh read_gmsh(const std::string &msh_file);
+  MuscleMesh read_gmsh(const std::string &msh_file, FileAnatomy *anatomy = nullptr);
 
   /**
    * For Gmsh hex27 node g (0..26), the lexicographic index i + 3j + 9k of the same node (i, j, k in
@@ -40,5 +68,5 @@ namespace musculus::anatomy
    * Reads a mesh by its file name: `X.ipnode` or `X.ipelem` reads both `X.ipnode` and `X.ipelem`,
    * `X.msh` reads Gmsh.
    */
-  MuscleMesh read_mesh(const std::string &filename);
+  MuscleMesh read_mesh(const std::string &filename, FileAnatomy *anatomy = nullptr);
 } // namespace musculus::anatomy

@@ -111,6 +111,57 @@ namespace musculus::anatomy
                      text + "'");
   }
 
+  std::string face_name(const unsigned int face)
+  {
+    return std::string(face % 2 == 1 ? "+" : "-") + "xi" + std::to_string(face / 2 + 1);
+  }
+
+  std::vector<std::pair<unsigned int, unsigned int>> parse_face_list(const std::string &text,
+                                                                     const std::string &entry)
+  {
+    std::vector<std::pair<unsigned int, unsigned int>> faces;
+    for (const std::string &item : split(text, ','))
+      {
+        std::istringstream in(item);
+        std::string element, face, rest;
+        if (!(in >> element >> face) || (in >> rest))
+          throw InputError("Anatomy/" + entry +
+                           ": expected 'ELEMENT FACE' (e.g. '101 -xi1'), found '" + item + "'");
+        faces.emplace_back(to_unsigned(element, entry), parse_face(face, entry));
+      }
+    return faces;
+  }
+
+  std::vector<std::array<unsigned int, 3>> parse_edge_list(const std::string &text,
+                                                           const std::string &entry)
+  {
+    std::vector<std::array<unsigned int, 3>> edges;
+    for (const std::string &item : split(text, ','))
+      {
+        std::istringstream in(item);
+        std::string element, face, other, rest;
+        if (!(in >> element >> face >> other) || (in >> rest))
+          throw InputError(
+            "Anatomy/" + entry +
+            ": expected 'ELEMENT FACE FACE' (an edge, e.g. '102 -xi1 -xi3'), found '" + item + "'");
+        const std::array<unsigned int, 3> edge{
+          {to_unsigned(element, entry), parse_face(face, entry), parse_face(other, entry)}};
+        if (edge[1] / 2 == edge[2] / 2)
+          throw InputError("Anatomy/" + entry + ": element " + element + ": the faces " +
+                           face_name(edge[1]) + " and " + face_name(edge[2]) +
+                           " have the same axis and meet in no edge (give two faces of different "
+                           "axes, e.g. '-xi1 -xi3')");
+        edges.push_back(edge);
+      }
+    return edges;
+  }
+
+  bool AnatomyParameters::is_template(const std::string &file)
+  {
+    const std::string t = trim(file);
+    return t.empty() || t == "template";
+  }
+
   void TemplateParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Template");
@@ -188,9 +239,11 @@ namespace musculus::anatomy
       "",
       dealii::Patterns::Anything(),
       "Muscle mesh: a CMISS X.ipnode (X.ipelem is read beside it) or a Gmsh .msh file with "
-      "27-node hexahedra; empty: the built-in tibialis anterior template. A relative path "
-      "resolves against the current working directory (run scenarios from the project "
-      "root). SPEC.md section 1.");
+      "27-node hexahedra (its physical groups give fibres, compartments and force path, see "
+      "doc/anatomy.md); 'template' (or empty): the built-in tibialis anterior template. "
+      "Default: the shipped Visible Human TA, data/tibialis_anterior.msh. A relative path "
+      "resolves against the current working directory, then against the project's data/ "
+      "directory. SPEC.md section 1.");
     prm.declare_entry(
       "Fibre file",
       "",
@@ -205,21 +258,25 @@ namespace musculus::anatomy
       "",
       dealii::Patterns::Anything(),
       "Element numbers (as in the mesh file) that are muscle, e.g. '1-4, 101-108'; empty: "
-      "every element. The others are passive tissue (matrix law only). SPEC.md section 1.");
+      "every element (or the mesh file's fibres:/passive groups). The others are passive "
+      "tissue (matrix law only). SPEC.md section 1.");
     prm.declare_entry(
       "Fibre direction",
-      "xi1",
+      "",
       dealii::Patterns::Anything(),
       "Local coordinate of the fibres: xi1, xi2 or xi3 (prefix - for decreasing xi) for all "
       "muscle elements, or per element group 'ELEMENTS: DIRECTION; ...', e.g. '1-4: xi1; "
-      "101-108: -xi1'. Ignored for the template. SPEC.md section 1.");
+      "101-108: -xi1'; empty: the mesh file's fibres:/passive groups if it has them, else xi1. "
+      "With 'Muscle elements' it replaces the file's groups. Ignored for the template. SPEC.md "
+      "section 1.");
     prm.declare_entry(
       "Compartments",
       "",
       dealii::Patterns::Anything(),
       "Compartments as 'NAME: ELEMENTS; NAME: ELEMENTS', e.g. 'superficial: 1-4; deep: "
-      "101-108'; every muscle element in exactly one; empty: one compartment 'muscle'. "
-      "Ignored for the template (superficial, deep). SPEC.md section 1.");
+      "101-108'; every muscle element in exactly one; empty: the mesh file's compartment: "
+      "groups, else one compartment 'muscle'. Ignored for the template (superficial, deep). "
+      "SPEC.md section 1.");
     prm.declare_entry(
       "Attachments",
       "",
@@ -229,11 +286,49 @@ namespace musculus::anatomy
       "two ends of the principal axis of the volume. Ignored for the template (distal, "
       "proximal). SPEC.md section 1.");
     prm.declare_entry(
+      "Origins",
+      "",
+      dealii::Patterns::Anything(),
+      "Force path: the faces where the fibres that do not end on the aponeurosis attach "
+      "(bone, interosseous membrane, fascia; held in an isometric run) as 'ELEMENT FACE, "
+      "ELEMENT FACE, ...' with FACE one of -xi1, +xi1, -xi2, +xi2, -xi3, +xi3 (or 0-5); any "
+      "faces may be given. Empty: the mesh file's 'origins' group, else detected: the faces "
+      "where fibre chains start or end on the boundary or on passive tissue. Ignored for the "
+      "template. SPEC.md section 7.");
+    prm.declare_entry(
+      "Aponeurosis",
+      "",
+      dealii::Patterns::Anything(),
+      "Force path: the aponeurosis faces (a stiff membrane continuous with the distal tendon) "
+      "as 'ELEMENT FACE, ...' like Origins; an internal face may be given from either element "
+      "(kept once); at least one must be a start or end face of a muscle element's fibres. "
+      "Empty: the mesh file's 'aponeurosis' group, else detected: the faces where fibre chains "
+      "start or end that are shared by two muscle elements. Ignored for the template. SPEC.md "
+      "section 7.");
+    prm.declare_entry(
+      "Insertion",
+      "",
+      dealii::Patterns::Anything(),
+      "Force path: the insertion (the tendon's end; held in an isometric run, the tendon force "
+      "is its reaction) as edges 'ELEMENT FACE FACE, ...' (the edge where two faces of "
+      "different axes of the element meet, e.g. '102 -xi1 -xi3'), each an edge of an "
+      "aponeurosis face. Empty: the mesh file's 'insertion' group, else detected: the edges "
+      "on the border of the aponeurosis whose midpoint lies within Attachment tolerance times "
+      "the aponeurosis's extent of its end along the principal axis given by Insertion end. "
+      "Ignored for the template. SPEC.md section 7.");
+    prm.declare_entry(
+      "Insertion end",
+      "lower",
+      dealii::Patterns::Selection("lower|upper"),
+      "Which end of the principal axis of the volume (oriented with its largest coordinate "
+      "component positive) is distal, for the automatic insertion. SPEC.md section 7.");
+    prm.declare_entry(
       "Attachment tolerance",
       "0.05",
       dealii::Patterns::Double(0, 1),
       "Automatic attachments: faces whose centroid lies within this fraction of the muscle's "
-      "extent along the principal axis from either extreme. SPEC.md section 1.");
+      "extent along the principal axis from either extreme; automatic insertion: the same "
+      "fraction of the aponeurosis's extent. SPEC.md sections 1 and 7.");
     prm.declare_entry(
       "Attachment normal angle",
       "45",
@@ -274,8 +369,11 @@ namespace musculus::anatomy
 
     const std::string direction_text = trim(prm.get("Fibre direction"));
     fibre_directions.clear();
-    fibre_direction = FibreDirectionEntry();
-    if (direction_text.find(':') == std::string::npos)
+    fibre_direction       = FibreDirectionEntry();
+    fibre_direction_given = !direction_text.empty();
+    if (direction_text.empty())
+      fibre_direction = FibreDirectionEntry();
+    else if (direction_text.find(':') == std::string::npos)
       fibre_direction = parse_fibre_direction(direction_text, "Fibre direction");
     else
       for (const std::string &group : split(direction_text, ';'))
@@ -318,6 +416,11 @@ namespace musculus::anatomy
         "Anatomy/Attachments: expected two attachments (e.g. 'distal: ...; proximal: ...'), "
         "found " +
         std::to_string(attachments.size()));
+
+    origins                = parse_face_list(prm.get("Origins"), "Origins");
+    aponeurosis            = parse_face_list(prm.get("Aponeurosis"), "Aponeurosis");
+    insertion              = parse_edge_list(prm.get("Insertion"), "Insertion");
+    insertion_at_upper_end = prm.get("Insertion end") == "upper";
 
     attachment_tolerance = prm.get_double("Attachment tolerance");
     attachment_max_angle = prm.get_double("Attachment normal angle");

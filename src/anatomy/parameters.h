@@ -56,8 +56,13 @@ namespace musculus::anatomy
    */
   struct AnatomyParameters
   {
-    /// Mesh file (.ipnode/.ipelem or .msh); empty: the built-in template.
+    /// Mesh file (.ipnode/.ipelem or .msh), or "template" (or empty) for the built-in template.
+    /// Default: the shipped Visible Human TA, data/tibialis_anterior.msh (SPEC.md section 1).
     std::string mesh_file;
+    /// The value of "Mesh file" that selects the shipped TA mesh (looked up in data/).
+    static constexpr const char *default_mesh_file = "tibialis_anterior.msh";
+    /// True if @p file selects the built-in template ("template" or empty).
+    static bool is_template(const std::string &file);
     /// A given fibre set (.exgrid) with its MUs and types; empty: embedding and MU pool.
     std::string fibre_file;
     /// Element numbers of the muscle (with fibres); empty list: every element. Others are passive.
@@ -65,11 +70,21 @@ namespace musculus::anatomy
     bool all_muscle = true;
     /// Fibre direction for all muscle elements, unless listed in fibre_directions.
     FibreDirectionEntry fibre_direction;
+    /// True if the entry "Fibre direction" is not empty (else: xi1, or the mesh file's fibres).
+    bool fibre_direction_given = false;
     ElementAssignments<FibreDirectionEntry> fibre_directions;
     /// Compartments (name, element numbers); empty: one compartment "muscle".
     std::vector<std::pair<std::string, std::vector<unsigned int>>> compartments;
     /// Attachments; empty: automatic detection (SPEC.md section 1).
     std::vector<AttachmentEntry> attachments;
+    /// Force path (SPEC.md section 7), each empty: the mesh file's physical group, else automatic
+    /// detection (detect_force_path()). Origins and aponeurosis: (element number, face) pairs.
+    std::vector<std::pair<unsigned int, unsigned int>> origins;
+    std::vector<std::pair<unsigned int, unsigned int>> aponeurosis;
+    /// Insertion edges: (element number, face, other face), the two faces with different axes.
+    std::vector<std::array<unsigned int, 3>> insertion;
+    /// Which end of the principal axis is distal (where the insertion is detected): false = lower.
+    bool insertion_at_upper_end = false;
     /// Automatic attachments: faces whose centroid lies within this fraction of the muscle's length
     /// of the extremes along the principal axis.
     double attachment_tolerance = 0.05;
@@ -101,4 +116,17 @@ namespace musculus::anatomy
 
   /// Parses a face "-xi1", "+xi1", ..., "+xi3" or a deal.II face number 0..5.
   unsigned int parse_face(const std::string &text, const std::string &entry);
+
+  /// The name of deal.II face @p face as in the parameter file: "-xi1", "+xi1", ..., "+xi3".
+  std::string face_name(unsigned int face);
+
+  /// Parses "ELEMENT FACE, ELEMENT FACE, ..." (e.g. "101 -xi1, 102 -xi1"); InputError naming
+  /// @p entry.
+  std::vector<std::pair<unsigned int, unsigned int>> parse_face_list(const std::string &text,
+                                                                     const std::string &entry);
+
+  /// Parses "ELEMENT FACE FACE, ..." (edges, e.g. "102 -xi1 -xi3"); InputError naming @p entry if
+  /// an item is malformed or its two faces have the same axis.
+  std::vector<std::array<unsigned int, 3>> parse_edge_list(const std::string &text,
+                                                           const std::string &entry);
 } // namespace musculus::anatomy

@@ -32,3 +32,8 @@ musculus_add_test(test_anatomy_unit
   SOURCES template_test.cc mesh_readers_test.cc anatomy_output_test.cc
   LIBS musculus::anatomy
   LABELS unit quick)
+
+musculus_add_test(test_anatomy_force_path
+  SOURCES force_path_test.cc
+  LIBS musculus::anatomy
+  LABELS verification quick)

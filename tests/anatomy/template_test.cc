@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 using namespace musculus;
@@ -119,4 +120,51 @@ TEST(Template, DefaultGeometryWithoutMeshFile)
   const MuscleMesh m = build_muscle_mesh(musculus::testing::anatomy_parameters(""));
   EXPECT_EQ(m.source, "built-in TA template");
   EXPECT_EQ(m.elements.size(), 48u);
+}
+
+// Fails if the template's force path (SPEC.md section 7) is not where its fibres pull: the
+// aponeurosis must be the plane y = 0 between the compartments (each face once), the origins the
+// outer surfaces where the fibres end, the insertion the distal edge of the aponeurosis (z = 0).
+TEST(Template, ForcePathOnAponeurosisOriginsAndDistalEdge)
+{
+  const TemplateParameters p;
+  const MuscleMesh m    = build_ta_template(p);
+  const ForcePath &path = m.force_path;
+  ASSERT_FALSE(path.empty());
+  EXPECT_EQ(path.aponeurosis.size(), p.n_along_length * p.n_across_width);
+  EXPECT_EQ(path.origins.size(), 2u * p.n_along_length * p.n_across_width);
+  EXPECT_EQ(path.insertion.size(), p.n_across_width);
+  std::set<std::array<unsigned int, 9>> physical_faces;
+  for (const ElementFace &f : path.aponeurosis)
+    {
+      EXPECT_EQ(f.face, 0u);
+      std::array<unsigned int, 9> nodes;
+      const auto local = face_node_indices(f.face);
+      for (unsigned int n = 0; n < 9; ++n)
+        {
+          EXPECT_LT(std::abs(m.elements[f.element].nodes[local[n]][1]), 1e-9);
+          nodes[n] = m.elements[f.element].node_numbers[local[n]];
+        }
+      std::sort(nodes.begin(), nodes.end());
+      EXPECT_TRUE(physical_faces.insert(nodes).second) << "aponeurosis face listed twice";
+      // Shared with the deep compartment: it lies between the two.
+      const FaceNeighbour &across = m.neighbours[f.element][f.face];
+      ASSERT_FALSE(across.at_boundary());
+      EXPECT_NE(m.elements[across.element].compartment, m.elements[f.element].compartment);
+    }
+  for (const ElementFace &f : path.origins)
+    {
+      EXPECT_EQ(f.face, 1u);
+      EXPECT_TRUE(m.neighbours[f.element][f.face].at_boundary());
+    }
+  for (const ElementEdge &edge : path.insertion)
+    {
+      EXPECT_EQ(m.elements[edge.element].compartment, 0u);
+      for (const unsigned int n : edge_node_indices(edge.face, edge.other_face))
+        {
+          const dealii::Point<3> &x = m.elements[edge.element].nodes[n];
+          EXPECT_LT(std::abs(x[1]), 1e-9);
+          EXPECT_LT(std::abs(x[2]), 1e-9);
+        }
+    }
 }
