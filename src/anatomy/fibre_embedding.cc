@@ -3,7 +3,10 @@
 #include "io/input_error.h"
 
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/lac/full_matrix.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <sstream>
@@ -108,6 +111,238 @@ namespace musculus::anatomy
         }
       return t;
     }
+
+    /// Tensor-product Lagrange polynomials of degree 4 on equispaced nodes in [0,1]^2: the space of
+    /// the flat face maps below (on the TA's start faces, degree 2, that of the faces, leaves an
+    /// rms error of 10-40 % in the metric and up to 5 % in the area; degree 4 3-11 %, 20 % on the
+    /// small element 102, and under 1 % in the area).
+    constexpr unsigned int flat_degree  = 4;
+    constexpr unsigned int n_flat_nodes = (flat_degree + 1) * (flat_degree + 1);
+
+    /// Values and derivatives of the 1D Lagrange polynomials of degree flat_degree at @p t.
+    void lagrange_1d(const double t,
+                     std::array<double, flat_degree + 1> &value,
+                     std::array<double, flat_degree + 1> &derivative)
+    {
+      for (unsigned int i = 0; i <= flat_degree; ++i)
+        {
+          const double ti = double(i) / flat_degree;
+          value[i]        = 1;
+          derivative[i]   = 0;
+          for (unsigned int m = 0; m <= flat_degree; ++m)
+            if (m != i)
+              {
+                const double tm = double(m) / flat_degree;
+                double product  = 1 / (ti - tm);
+                for (unsigned int j = 0; j <= flat_degree; ++j)
+                  if (j != i && j != m)
+                    product *= (t - double(j) / flat_degree) / (ti - double(j) / flat_degree);
+                derivative[i] += product;
+                value[i] *= (t - tm) / (ti - tm);
+              }
+        }
+    }
+
+    /// The 2D shape functions at (a, b) and their derivatives along a and b (node i + 5 j at (i/4,
+    /// j/4)).
+    struct FlatShape
+    {
+      std::array<double, n_flat_nodes> value, d_a, d_b;
+      FlatShape(const double a, const double b)
+      {
+        std::array<double, flat_degree + 1> va, da, vb, db;
+        lagrange_1d(a, va, da);
+        lagrange_1d(b, vb, db);
+        for (unsigned int j = 0; j <= flat_degree; ++j)
+          for (unsigned int i = 0; i <= flat_degree; ++i)
+            {
+              value[i + (flat_degree + 1) * j] = va[i] * vb[j];
+              d_a[i + (flat_degree + 1) * j]   = da[i] * vb[j];
+              d_b[i + (flat_degree + 1) * j]   = va[i] * db[j];
+            }
+      }
+    };
+
+    /**
+     * A start face laid flat with the lengths measured perpendicular to the fibres (SPEC.md section
+     * 2): a map p(a, b) into the plane whose metric Dp^T Dp matches, in the least-squares sense
+     * over the face, the face's metric perpendicular to the local fibre direction t(a, b),
+     * G = [x_a x_b]^T (I - t t^T) [x_a x_b]. A square lattice of pitch d in the p plane then puts
+     * seeds about d apart perpendicular to each seed's own fibre, and the face takes about
+     * \f$\int |(x_a \times x_b) \cdot t|\,da\,db / d^2\f$ fibres (its cross-section perpendicular
+     * to the fibres over d^2). Where the fibres of the face are parallel, G is flat and p is the
+     * projection onto the plane normal to them (the starting guess, which then is the solution).
+     * Where they fan out, no single plane is normal to all of them: on the TA, whose start faces'
+     * fibres fan out by up to 37 degrees and run nearly along the face near some edges, the plane
+     * normal to the fibre at a face's centre gives an 11 % larger cross-section than the local
+     * directions (up to 26 % on one face, 36 % smaller on another).
+     *
+     * p is a tensor-product polynomial of degree flat_degree, fitted by Levenberg–Marquardt from
+     * the projection onto the plane (e1, e2).
+     */
+    class FlatFace
+    {
+    public:
+      FlatFace(const Element &element,
+               const unsigned int face,
+               const dealii::Tensor<1, 3> &e1,
+               const dealii::Tensor<1, 3> &e2)
+      {
+        const auto ab = std::array<unsigned int, 2>{
+          {element.fibre.axis == 0 ? 1u : 0u, element.fibre.axis == 2 ? 1u : 2u}};
+        for (unsigned int j = 0; j <= flat_degree; ++j)
+          for (unsigned int i = 0; i <= flat_degree; ++i)
+            {
+              const dealii::Point<3> x = map_to_physical(
+                element, face_to_cell(face, double(i) / flat_degree, double(j) / flat_degree));
+              nodes[i + (flat_degree + 1) * j] = {{x * e1, x * e2}};
+            }
+
+        // The target metric at Gauss points of the face.
+        struct Sample
+        {
+          FlatShape shape;
+          double weight;
+          double G[3]; // G_aa, G_ab, G_bb
+        };
+        const dealii::QGauss<1> q(8);
+        std::vector<Sample> samples;
+        double area = 0;
+        for (unsigned int j = 0; j < q.size(); ++j)
+          for (unsigned int i = 0; i < q.size(); ++i)
+            {
+              const double a = q.point(i)[0], b = q.point(j)[0];
+              const dealii::Tensor<2, 3> J = jacobian(element, face_to_cell(face, a, b));
+              dealii::Tensor<1, 3> xa, xb, t;
+              for (unsigned int r = 0; r < 3; ++r)
+                {
+                  xa[r] = J[r][ab[0]];
+                  xb[r] = J[r][ab[1]];
+                  t[r]  = J[r][element.fibre.axis];
+                }
+              t /= t.norm();
+              const dealii::Tensor<1, 3> pa = xa - (xa * t) * t, pb = xb - (xb * t) * t;
+              samples.push_back(
+                Sample{FlatShape(a, b), q.weight(i) * q.weight(j), {pa * pa, pa * pb, pb * pb}});
+              area += q.weight(i) * q.weight(j) * std::abs(dealii::cross_product_3d(xa, xb) * t);
+            }
+        if (!(area > 0))
+          return;
+
+        // Levenberg–Marquardt on the residuals sqrt(w) (M - G) / area, M = Dp^T Dp (the
+        // off-diagonal entry counted twice, as in the Frobenius norm).
+        constexpr unsigned int n_unknowns = 2 * n_flat_nodes;
+        const unsigned int n_residuals    = 3 * samples.size();
+        const auto evaluate = [&](const std::array<std::array<double, 2>, n_flat_nodes> &p,
+                                  std::vector<double> &r,
+                                  dealii::FullMatrix<double> *jacobian_matrix) {
+          r.assign(n_residuals, 0.0);
+          double cost = 0;
+          for (unsigned int s = 0; s < samples.size(); ++s)
+            {
+              const Sample &sample = samples[s];
+              double pa[2] = {0, 0}, pb[2] = {0, 0};
+              for (unsigned int n = 0; n < n_flat_nodes; ++n)
+                for (unsigned int c = 0; c < 2; ++c)
+                  {
+                    pa[c] += sample.shape.d_a[n] * p[n][c];
+                    pb[c] += sample.shape.d_b[n] * p[n][c];
+                  }
+              const double scale = std::sqrt(sample.weight) / area;
+              r[3 * s]           = scale * (pa[0] * pa[0] + pa[1] * pa[1] - sample.G[0]);
+              r[3 * s + 1]       = scale * M_SQRT2 * (pa[0] * pb[0] + pa[1] * pb[1] - sample.G[1]);
+              r[3 * s + 2]       = scale * (pb[0] * pb[0] + pb[1] * pb[1] - sample.G[2]);
+              for (unsigned int k = 0; k < 3; ++k)
+                cost += r[3 * s + k] * r[3 * s + k];
+              if (jacobian_matrix)
+                for (unsigned int n = 0; n < n_flat_nodes; ++n)
+                  for (unsigned int c = 0; c < 2; ++c)
+                    {
+                      const double na = sample.shape.d_a[n], nb = sample.shape.d_b[n];
+                      (*jacobian_matrix)(3 * s, 2 * n + c) = scale * 2 * na * pa[c];
+                      (*jacobian_matrix)(3 * s + 1, 2 * n + c) =
+                        scale * M_SQRT2 * (na * pb[c] + nb * pa[c]);
+                      (*jacobian_matrix)(3 * s + 2, 2 * n + c) = scale * 2 * nb * pb[c];
+                    }
+            }
+          return cost;
+        };
+        std::vector<double> r, r_trial;
+        dealii::FullMatrix<double> Jr(n_residuals, n_unknowns), A(n_unknowns, n_unknowns);
+        double cost   = evaluate(nodes, r, &Jr);
+        double lambda = 1e-3;
+        bool stalled  = false;
+        for (unsigned int iteration = 0; iteration < 200 && cost > 1e-24 && !stalled; ++iteration)
+          {
+            std::vector<double> g(n_unknowns, 0.0);
+            for (unsigned int u = 0; u < n_unknowns; ++u)
+              {
+                for (unsigned int k = 0; k < n_residuals; ++k)
+                  g[u] += Jr(k, u) * r[k];
+                for (unsigned int v = 0; v <= u; ++v)
+                  {
+                    double sum = 0;
+                    for (unsigned int k = 0; k < n_residuals; ++k)
+                      sum += Jr(k, u) * Jr(k, v);
+                    A(u, v) = A(v, u) = sum;
+                  }
+              }
+            bool improved = false;
+            while (!improved && lambda < 1e10)
+              {
+                dealii::FullMatrix<double> M(A);
+                for (unsigned int u = 0; u < n_unknowns; ++u)
+                  M(u, u) += lambda * (A(u, u) + 1e-12);
+                M.gauss_jordan();
+                auto trial = nodes;
+                for (unsigned int u = 0; u < n_unknowns; ++u)
+                  for (unsigned int v = 0; v < n_unknowns; ++v)
+                    trial[u / 2][u % 2] -= M(u, v) * g[v];
+                const double trial_cost = evaluate(trial, r_trial, nullptr);
+                if (trial_cost < cost)
+                  {
+                    improved               = true;
+                    const double reduction = (cost - trial_cost) / cost;
+                    nodes                  = trial;
+                    cost                   = evaluate(nodes, r, &Jr);
+                    lambda                 = std::max(1e-12, lambda / 3);
+                    stalled                = reduction < 1e-10;
+                  }
+                else
+                  lambda *= 4;
+              }
+            stalled = stalled || !improved;
+          }
+      }
+
+      /// p(a, b).
+      std::array<double, 2> map(const double a, const double b) const
+      {
+        const FlatShape shape(a, b);
+        std::array<double, 2> p{{0, 0}};
+        for (unsigned int n = 0; n < n_flat_nodes; ++n)
+          for (unsigned int c = 0; c < 2; ++c)
+            p[c] += shape.value[n] * nodes[n][c];
+        return p;
+      }
+
+      /// (dp/da, dp/db) at (a, b), as {dp0/da, dp0/db, dp1/da, dp1/db}.
+      std::array<double, 4> gradient(const double a, const double b) const
+      {
+        const FlatShape shape(a, b);
+        std::array<double, 4> D{{0, 0, 0, 0}};
+        for (unsigned int n = 0; n < n_flat_nodes; ++n)
+          for (unsigned int c = 0; c < 2; ++c)
+            {
+              D[2 * c] += shape.d_a[n] * nodes[n][c];
+              D[2 * c + 1] += shape.d_b[n] * nodes[n][c];
+            }
+        return D;
+      }
+
+    private:
+      std::array<std::array<double, 2>, n_flat_nodes> nodes;
+    };
 
     /// A seed: the chain, the first element's start-face coordinates, the seed's position, the
     /// fibre direction there and the inward unit normal of the start face (into the chain).
@@ -216,30 +451,32 @@ namespace musculus::anatomy
         e1 /= e1.norm();
         const dealii::Tensor<1, 3> e2 = dealii::cross_product_3d(n, e1);
 
-        const unsigned int ax = element.fibre.axis;
-        const unsigned int ia = ax == 0 ? 1 : 0;
-        const unsigned int ib = ax == 2 ? 1 : 2;
-        const auto project    = [&](const dealii::Point<3> &x) {
-          return std::array<double, 2>{{x * e1, x * e2}};
-        };
-        // Sample the face to bound its projection and to start Newton from the nearest sample.
-        constexpr unsigned int n_samples = 9;
-        std::vector<std::array<double, 4>> samples; // a, b, q1, q2
-        double q_min[2] = {1e300, 1e300}, q_max[2] = {-1e300, -1e300};
+        const FlatFace flat(element, face, e1, e2);
+        // Sample the flat face to bound it and to start Newton from the nearest sample.
+        constexpr unsigned int n_samples = 17;
+        std::vector<std::array<double, 4>> samples; // a, b, p1, p2
+        double p_min[2] = {1e300, 1e300}, p_max[2] = {-1e300, -1e300};
         for (unsigned int j = 0; j < n_samples; ++j)
           for (unsigned int i = 0; i < n_samples; ++i)
             {
               const double a = double(i) / (n_samples - 1), b = double(j) / (n_samples - 1);
-              const auto q = project(map_to_physical(element, face_to_cell(face, a, b)));
-              samples.push_back({{a, b, q[0], q[1]}});
+              const auto p = flat.map(a, b);
+              samples.push_back({{a, b, p[0], p[1]}});
               for (unsigned int k = 0; k < 2; ++k)
                 {
-                  q_min[k] = std::min(q_min[k], q[k]);
-                  q_max[k] = std::max(q_max[k], q[k]);
+                  p_min[k] = std::min(p_min[k], p[k]);
+                  p_max[k] = std::max(p_max[k], p[k]);
                 }
             }
-        for (long long j = (long long)std::ceil(q_min[1] / d); j * d <= q_max[1]; ++j)
-          for (long long i = (long long)std::ceil(q_min[0] / d); i * d <= q_max[0]; ++i)
+        // The boundary may bulge a little between samples: a margin of d/2 (points outside are
+        // rejected by the inverse map below).
+        for (unsigned int k = 0; k < 2; ++k)
+          {
+            p_min[k] -= 0.5 * d;
+            p_max[k] += 0.5 * d;
+          }
+        for (long long j = (long long)std::ceil(p_min[1] / d); j * d <= p_max[1]; ++j)
+          for (long long i = (long long)std::ceil(p_min[0] / d); i * d <= p_max[0]; ++i)
             {
               const double target[2] = {i * d, j * d};
               const auto nearest =
@@ -251,27 +488,19 @@ namespace musculus::anatomy
               bool converged = false;
               for (unsigned int iteration = 0; iteration < 30; ++iteration)
                 {
-                  const dealii::Point<3> xi = face_to_cell(face, a, b);
-                  const auto q              = project(map_to_physical(element, xi));
-                  const double r0 = q[0] - target[0], r1 = q[1] - target[1];
+                  const auto p    = flat.map(a, b);
+                  const double r0 = p[0] - target[0], r1 = p[1] - target[1];
                   if (std::hypot(r0, r1) < 1e-10 * d)
                     {
                       converged = true;
                       break;
                     }
-                  const dealii::Tensor<2, 3> J = jacobian(element, xi);
-                  dealii::Tensor<1, 3> ta, tb;
-                  for (unsigned int k = 0; k < 3; ++k)
-                    {
-                      ta[k] = J[k][ia];
-                      tb[k] = J[k][ib];
-                    }
-                  const double m00 = ta * e1, m01 = tb * e1, m10 = ta * e2, m11 = tb * e2;
-                  const double det = m00 * m11 - m01 * m10;
+                  const auto D     = flat.gradient(a, b);
+                  const double det = D[0] * D[3] - D[1] * D[2];
                   if (std::abs(det) < 1e-300)
                     break;
-                  const double da = -(m11 * r0 - m01 * r1) / det,
-                               db = -(-m10 * r0 + m00 * r1) / det;
+                  const double da = -(D[3] * r0 - D[1] * r1) / det,
+                               db = -(-D[2] * r0 + D[0] * r1) / det;
                   // Let the iterate leave [0,1]^2 a little (a root just outside is rejected below).
                   a = std::min(1.5, std::max(-0.5, a + std::max(-0.5, std::min(0.5, da))));
                   b = std::min(1.5, std::max(-0.5, b + std::max(-0.5, std::min(0.5, db))));

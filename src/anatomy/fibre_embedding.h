@@ -35,18 +35,18 @@ namespace musculus::anatomy
                                                       double max_kink_angle);
 
   /**
-   * Embeds the fibres (SPEC.md section 2). For each chain, seeds are the points of the square
-   * lattice of pitch d, in the plane normal to the fibre direction at the centre of the chain's
-   * start face (one fixed global orientation of the lattice axes), that fall inside that face's
-   * projection onto the plane; a seed within d/2 (perpendicular distance) of a seed already placed
-   * on another start face whose fibres run into the same side is dropped, so fibres from
-   * neighbouring faces do not double up along shared edges (start faces back to back, as the two
-   * compartments of a bipennate muscle on their common aponeurosis, keep both seeds). Each fibre
-   * follows its xi_a coordinate line (the other two local coordinates fixed, carried across faces
-   * exactly by FaceNeighbour) to the end of the chain; its grid points are round(L/h) equal
-   * arc-length intervals (spacing within h/(2n) of h), computed by Newton's method on the arc
-   * length of the tri-quadratic curve. Midpoint at half the arc length; compartment of the element
-   * holding the midpoint.
+   * Embeds the fibres (SPEC.md section 2). For each chain, seeds are the points of a square lattice
+   * of pitch d inside the chain's start face laid flat with lengths perpendicular to the local
+   * fibre direction (FlatFace in the .cc: the projection onto the plane normal to the fibres where
+   * they are parallel): seeds are about d apart perpendicular to their own fibres, and a face gets
+   * about its cross-section perpendicular to its fibres over d^2 seeds; a seed within d/2 of one on
+   * another start face whose fibres run into the same side is dropped (start faces back to back, as
+   * the two compartments of a bipennate muscle on their aponeurosis, keep both). Each fibre follows
+   * its xi_a coordinate line (the other two local coordinates fixed, carried across faces exactly
+   * by FaceNeighbour) to the end of the chain; its grid points are round(L/h) equal arc-length
+   * intervals (spacing within h/(2n) of h), computed by Newton's method on the arc length of the
+   * tri-quadratic curve. Midpoint at half the arc length; compartment of the element holding the
+   * midpoint.
    *
    * InputError if not a single fibre fits (d larger than the muscle's cross-section).
    */

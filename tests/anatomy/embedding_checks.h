@@ -8,16 +8,39 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <fstream>
 #include <map>
+#include <string>
 
 namespace musculus::testing
 {
+  /// The Visible Human TA mesh of ../shared/data (tests/anatomy use it through
+  /// scenarios/ta-visible-human.prm); a user's clone has no ../shared.
+  inline std::string ta_data_file()
+  {
+    return std::string(MUSCULUS_SOURCE_DIR) +
+           "/../shared/data/tibialis_anterior/FinalModell.ipnode";
+  }
+
+  /// True if ta_data_file() can be read.
+  inline bool ta_data_present()
+  {
+    return std::ifstream(ta_data_file()).good();
+  }
+
+  /// The message of a test skipped for want of the TA data.
+  inline std::string ta_data_missing()
+  {
+    return ta_data_file() + " is absent (the reference data in ../shared/data, SPEC.md section 1)";
+  }
+
   /// Summary numbers of a fibre set, for the report and the scaling checks.
   struct EmbeddingSummary
   {
-    std::size_t n_fibres  = 0;
-    std::size_t n_points  = 0;
-    double median_spacing = 0; ///< median nearest-neighbour seed distance in the lattice plane
+    std::size_t n_fibres = 0;
+    std::size_t n_points = 0;
+    /// median nearest-neighbour seed distance in the plane normal to the fibre at the face centre
+    double median_spacing       = 0;
     double median_local_spacing = 0; ///< the same, perpendicular to the local fibre direction
     double min_separation       = 0; ///< smallest distance between two fibres at a midpoint
     double min_length = 0, max_length = 0, mean_length = 0;
@@ -88,9 +111,11 @@ namespace musculus::testing
       }
 
     // Neighbour spacing: for each seed, the nearest other seed on the same start face, measured in
-    // the plane of the lattice (normal to the fibre direction at the face centre: a square lattice
-    // of pitch d has it d) and perpendicular to the seed's own fibre direction (smaller where
-    // fibres fan out).
+    // the plane normal to the fibre direction at the face centre (the lattice plane where the
+    // face's fibres are parallel, as on the template: a square lattice of pitch d has it d) and
+    // perpendicular to the seed's own fibre direction (the seeding's metric where fibres fan out,
+    // as on the TA; the flat map fits it to a few percent, so the nearest of the four neighbours is
+    // a little closer than d).
     const auto median_nearest = [&](const std::vector<dealii::Tensor<1, 3>> &normal) {
       std::vector<double> nearest;
       for (unsigned int i = 0; i < seeds.size(); ++i)

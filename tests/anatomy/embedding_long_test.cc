@@ -12,6 +12,8 @@ using musculus::testing::approx;
 // mesh.
 TEST(EmbeddingLong, TaMeshAtHalfMillimetre)
 {
+  if (!musculus::testing::ta_data_present())
+    GTEST_SKIP() << musculus::testing::ta_data_missing();
   const MuscleMesh mesh = musculus::testing::ta_mesh();
   EmbeddingOptions options;
   options.spacing  = 0.0625;

@@ -9,6 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <string>
+#include <vector>
+
 using namespace musculus;
 using namespace musculus::anatomy;
 using musculus::testing::approx;
@@ -37,6 +41,8 @@ namespace
 // apart, overlap, or if their count does not scale as 1/d^2.
 TEST(Embedding, TaMeshAtTwoAndOneMillimetre)
 {
+  if (!musculus::testing::ta_data_present())
+    GTEST_SKIP() << musculus::testing::ta_data_missing();
   const FibreSet set2 = embed(ta(), 2.0, 0.0625); // the default h once
   const FibreSet set1 = embed(ta(), 1.0, 0.5);
   const auto s2       = check_fibres(ta(), set2);
@@ -59,12 +65,14 @@ TEST(Embedding, TaMeshAtTwoAndOneMillimetre)
   EXPECT_TRUE(approx(double(s1.n_fibres) / s2.n_fibres, 4, 0, 0.12));
   EXPECT_TRUE(approx(s2.median_spacing, 2.0, 0, 0.05));
   EXPECT_TRUE(approx(s1.median_spacing, 1.0, 0, 0.05));
-  // Perpendicular to each fibre's own direction the spacing is smaller where fibres fan out across
-  // a face.
+  // Perpendicular to each fibre's own direction, the seeding's metric, the seeds are about d apart
+  // too (one plane per face, normal to the fibre at its centre, gave 1.863 / 0.932 mm: seeds too
+  // close where the fibres fan out across a face).
   std::printf("TA: median spacing perpendicular to the local fibre direction %.3f / %.3f mm\n",
               s2.median_local_spacing,
               s1.median_local_spacing);
-  EXPECT_TRUE(approx(s2.median_local_spacing, 2.0, 0, 0.15));
+  EXPECT_TRUE(approx(s2.median_local_spacing, 2.0, 0, 0.05));
+  EXPECT_TRUE(approx(s1.median_local_spacing, 1.0, 0, 0.05));
   // Lattice seeds are d apart; TA elements taper along xi1 (cross-sections shrink up to several
   // times), so fibres converge, but they never touch.
   EXPECT_GT(s2.min_separation, 0.1 * 2.0);
@@ -81,52 +89,126 @@ TEST(Embedding, TaMeshAtTwoAndOneMillimetre)
   EXPECT_LT(n_deep, set2.fibres.size());
 }
 
-// The count follows from the geometry: sum over chain start faces of the area projected onto the
-// plane normal to the fibres, divided by d^2 (one lattice point per d^2). Fails if seeding is not
-// per physical area (e.g. per xi area) or drops or doubles seeds (on the template: the start
-// faces of both compartments lie back to back on the aponeurosis).
-TEST(Embedding, CountMatchesProjectedArea)
+namespace
+{
+  /**
+   * Independent expected fibre count of every chain's start face (keyed by the chain's first
+   * element): the face's cross-section perpendicular to the fibres, the integral of |(x_a x x_b) .
+   * t| da db with t the local fibre direction at each point of the face (Gauss quadrature, 12 x 12
+   * points), over d^2 (one lattice point per d^2).
+   */
+  std::map<unsigned int, double> expected_per_start_face(const MuscleMesh &mesh, const double d)
+  {
+    std::map<unsigned int, double> expected;
+    const dealii::QGauss<1> q(12);
+    for (const auto &chain : fibre_chains(mesh, 45))
+      {
+        const Element &e        = mesh.elements[chain[0]];
+        const unsigned int face = 2 * e.fibre.axis + (e.fibre.reversed ? 1 : 0);
+        const unsigned int ia = e.fibre.axis == 0 ? 1 : 0, ib = e.fibre.axis == 2 ? 1 : 2;
+        double area = 0;
+        for (unsigned int i = 0; i < q.size(); ++i)
+          for (unsigned int j = 0; j < q.size(); ++j)
+            {
+              const auto xi = face_to_cell(face, q.point(i)[0], q.point(j)[0]);
+              const auto J  = jacobian(e, xi);
+              dealii::Tensor<1, 3> xa, xb;
+              for (unsigned int r = 0; r < 3; ++r)
+                {
+                  xa[r] = J[r][ia];
+                  xb[r] = J[r][ib];
+                }
+              area += q.weight(i) * q.weight(j) *
+                      std::abs(dealii::cross_product_3d(xa, xb) * fibre_direction(e, xi));
+            }
+        expected[chain[0]] = area / (d * d);
+      }
+    return expected;
+  }
+
+  /// Fibres per chain start face (the first element of each fibre).
+  std::map<unsigned int, unsigned int> count_per_start_face(const FibreSet &set)
+  {
+    std::map<unsigned int, unsigned int> count;
+    for (const Fibre &f : set.fibres)
+      ++count[f.points.front().element];
+    return count;
+  }
+} // namespace
+
+// The count follows from the geometry (SPEC.md section 2): on every start face of the TA, the
+// number of seeds is its cross-section perpendicular to the local fibre directions over d^2, to
+// within 3 % and 4 fibres (the lattice's boundary effects); on the template, whose start faces of a
+// compartment are coplanar and share one lattice (so that a lattice row along an edge between two
+// of them goes to one or the other), per compartment. The totals within 1.5 % on the TA, 3 % on the
+// template, whose outline has stretches on lattice lines (through the origin: its distal end z = 0)
+// that count in full instead of half on average (+2.6 % at d = 2 mm, +1.4 % at d = 1 mm; a lattice
+// shifted by half a pitch gives -0.7 % and -0.5 %). Fails if seeding is not per physical area (e.g.
+// per xi area), if seeds are doubled or dropped, or if the cross-section is taken on one plane per
+// face: on the TA the fibres of a start face fan out by up to 37 degrees and run nearly along the
+// face near some edges, and the plane normal to the fibre at the face centre gave 1027 fibres at d
+// = 2 mm where the cross-sections give 929, by face +21 %, +19 %, +26 % on elements 1, 2, 3 and -36
+// % on element 102. At d = 2 and 1 mm.
+TEST(Embedding, CountPerStartFaceMatchesCrossSection)
 {
   const MuscleMesh ta_template = build_ta_template(TemplateParameters());
-  for (const MuscleMesh *mesh : {&ta(), &ta_template})
-    {
-      double projected = 0;
-      for (const auto &chain : fibre_chains(*mesh, 45))
-        {
-          const Element &e        = mesh->elements[chain[0]];
-          const unsigned int face = 2 * e.fibre.axis + (e.fibre.reversed ? 1 : 0);
-          const dealii::QGauss<1> q(6);
-          const auto n          = fibre_direction(e, face_to_cell(face, 0.5, 0.5));
-          const unsigned int ia = e.fibre.axis == 0 ? 1 : 0, ib = e.fibre.axis == 2 ? 1 : 2;
-          for (unsigned int i = 0; i < q.size(); ++i)
-            for (unsigned int j = 0; j < q.size(); ++j)
-              {
-                const auto J = jacobian(e, face_to_cell(face, q.point(i)[0], q.point(j)[0]));
-                dealii::Tensor<1, 3> ta, tb;
-                for (unsigned int r = 0; r < 3; ++r)
-                  {
-                    ta[r] = J[r][ia];
-                    tb[r] = J[r][ib];
-                  }
-                // |(x_a x x_b) . n| da db: the face's area element projected onto the plane normal
-                // to n.
-                projected +=
-                  q.weight(i) * q.weight(j) * std::abs(dealii::cross_product_3d(ta, tb) * n);
-              }
-        }
-      const FibreSet set = embed(*mesh, 1.0, 1.0);
-      std::printf(
-        "projected start-face area %.1f mm^2 -> %.1f fibres expected at d = 1 mm, %zu found\n",
-        projected,
-        projected,
-        set.fibres.size());
-      EXPECT_TRUE(approx(set.fibres.size(), projected, 0, 0.08));
-    }
+  const bool with_ta           = musculus::testing::ta_data_present();
+  std::vector<const MuscleMesh *> meshes{&ta_template};
+  if (with_ta)
+    meshes.push_back(&ta());
+  for (const MuscleMesh *mesh : meshes)
+    for (const double d : {2.0, 1.0})
+      {
+        const FibreSet set  = embed(*mesh, d, 1.0);
+        const auto expected = expected_per_start_face(*mesh, d);
+        auto count          = count_per_start_face(set);
+        EXPECT_EQ(count.size(), expected.size())
+          << "fibres starting off the chains' first elements";
+        // Groups of start faces: one each on the TA, the compartments on the template.
+        std::map<std::string, std::pair<double, unsigned int>> groups; // expected, found
+        double total_expected = 0;
+        for (const auto &[element, n_expected] : expected)
+          {
+            const std::string group =
+              mesh == &ta_template
+                ? "compartment " + mesh->compartment_names[mesh->elements[element].compartment]
+                : "start face of element " + std::to_string(mesh->elements[element].number);
+            groups[group].first += n_expected;
+            groups[group].second += count[element];
+            total_expected += n_expected;
+          }
+        for (const auto &[group, numbers] : groups)
+          {
+            std::printf("%s, d = %.0f mm, %s: %u fibres, cross-section / d^2 = %.1f\n",
+                        mesh->source.c_str(),
+                        d,
+                        group.c_str(),
+                        numbers.second,
+                        numbers.first);
+            EXPECT_LE(std::abs(numbers.second - numbers.first), 0.03 * numbers.first + 4)
+              << mesh->source << ", " << group << ": " << numbers.second
+              << " fibres, cross-section / d^2 = " << numbers.first;
+          }
+        std::printf(
+          "%s: cross-sections of the start faces / d^2 = %.1f fibres expected at d = %.0f "
+          "mm, %zu found\n",
+          mesh->source.c_str(),
+          total_expected,
+          d,
+          set.fibres.size());
+        EXPECT_TRUE(
+          approx(set.fibres.size(), total_expected, 0, mesh == &ta_template ? 0.03 : 0.015));
+      }
+  if (!with_ta)
+    GTEST_SKIP() << "the template passed; the TA part was skipped: "
+                 << musculus::testing::ta_data_missing();
 }
 
 // d larger than the muscle: a clear error, not an empty fibre set.
 TEST(Embedding, DiameterLargerThanMuscleIsAnError)
 {
+  if (!musculus::testing::ta_data_present())
+    GTEST_SKIP() << musculus::testing::ta_data_missing();
   try
     {
       embed(ta(), 500.0, 1.0);
