@@ -221,4 +221,109 @@ namespace musculus::cell
    */
   std::vector<double> relaxed_initial_state(const CellModel &model,
                                             double relaxation_time = default_relaxation_time);
+
+  /// Stopping rule and limits of steady_state().
+  struct SteadyStateOptions
+  {
+    /**
+     * The state is steady when \f$ \max_i |f_i(y)| / s_i \f$ is below this (per ms), with the
+     * scale \f$ s_i = \max(|y_i|, \text{scale floor}) \f$: 1e-9/ms means no state moves by more
+     * than about 1e-6 of its scale per second.
+     */
+    double rate_tolerance = 1e-9;
+    /// Smallest scale of a state (in the state's own unit), so that states near 0 (open
+    /// probabilities of 1e-6, dissolved precipitate) are measured against a meaningful size.
+    double scale_floor = 1e-6;
+    /// Bound of the simulated relaxation (ms); not steady by then is a SolverError.
+    double max_time = 1e7;
+    /// States held at their initial values (their derivatives set to 0) during the relaxation,
+    /// by name; see ion_pool_states().
+    std::vector<std::string> held_states;
+  };
+
+  /**
+   * The slow K+ and Na+ pools of Shorten 2007 that the model has: K_i, Na_i (cytosol) and K_e,
+   * Na_e (interstitium); none for Hodgkin–Huxley. Without stimulus the model has no physiological
+   * steady state: its constant rest currents (I_K_rest, I_Na_rest) and the pump do not balance at
+   * the published concentrations, so K+ leaves the small interstitial volume (K_e 5.9 -> 5.8 mM in
+   * 1 s, 4.6 mM in 20 s), vS hyperpolarizes (-88 mV at 20 s, -99 mV at 80 s) and after about
+   * 1000 s Na_e turns negative (src/cell/README.md). The rest state of SPEC.md section 4 is
+   * therefore the steady state of the other states with these pools held at their published
+   * values (the fibre's ionic environment); the T-tubular pools K_t, Na_t relax within seconds
+   * and take part.
+   */
+  std::vector<std::string> ion_pool_states(const CellModel &model);
+
+  /**
+   * A copy of @p model (own stimulus none) whose states @p held (by name) are frozen: their
+   * derivatives are 0, the others' are the model's. The system whose steady state steady_state()
+   * finds; for checks of it. Only the scalar rhs() is available (rhs_batch() throws SolverError).
+   */
+  std::unique_ptr<CellModel> with_held_states(const CellModel &model,
+                                              const std::vector<std::string> &held);
+
+  /// What steady_state() found and what it cost.
+  struct SteadyState
+  {
+    std::vector<double> y;    ///< the steady state (n_states() values)
+    double time          = 0; ///< simulated time of relaxation (ms) at which the rule was met
+    double scaled_rate   = 0; ///< \f$ \max_i |f_i(y)| / s_i \f$ there (per ms), held states apart
+    unsigned int slowest = 0; ///< index of the state with that largest scaled rate
+    long n_steps         = 0; ///< CVODE steps taken
+  };
+
+  /**
+   * A steady state of @p model without stimulus: @p y0 (empty: the published initial values)
+   * integrated with own stimulus none and i_app = 0, the SteadyStateOptions::held_states frozen,
+   * with CVODE (BDF, relative tolerance 1e-10, absolute 1e-12) until the scaled rate of
+   * SteadyStateOptions falls below its tolerance; checked at times growing by a factor 1.1 from
+   * 1 ms, so SteadyState::time is within 10 % of the first time the rule holds.
+   *
+   * A long relaxation rather than a Newton solve of f(y) = 0: Shorten 2007 has conserved sums
+   * (the 10 Rios–Stern states sum to 1; total Ca2+, Mg2+ and ATP weighted by the compartment
+   * volumes; in the fast set also total K+ and Na+, K_i + f_T K_t + (tsi3/tsi2) K_e and likewise
+   * for Na+, whose exchange constants balance there, f_T/tau_K = (tsi3/tsi2)/tau_K2, and not in the
+   * slow set), so its Jacobian is singular and the steady state is the one with the sums of @p
+   * y0. BDF keeps linear
+   * invariants (every Newton iterate does, since w^T J = 0 for a conserved sum w^T y); once the
+   * transients have decayed its steps grow to many seconds and each is in effect a Newton step on
+   * f(y) = 0 within those sums. Holding K_i, K_e, Na_i, Na_e replaces the K+ and Na+ sums.
+   *
+   * Throws SolverError naming the slowest state if the rule is not met by
+   * SteadyStateOptions::max_time. Costs 0.1-0.2 s for Shorten (src/cell/README.md): compute it
+   * once per fibre type and cache it.
+   */
+  SteadyState steady_state(const CellModel &model,
+                           const SteadyStateOptions &options = SteadyStateOptions(),
+                           std::vector<double> y0            = {});
+
+  /// Where fibres and coupled runs start (SPEC.md section 4): Coupling/Rest state.
+  enum class RestStateMethod
+  {
+    steady, ///< steady_state() with the ion_pool_states() held (default)
+    relaxed ///< relaxed_initial_state() for a given relaxation time (the former default, 100 ms)
+  };
+  /// "steady" / "relaxed".
+  std::string to_string(RestStateMethod method);
+  /// Inverse of to_string(); InputError listing the valid names otherwise.
+  RestStateMethod rest_state_method_from_string(const std::string &name);
+
+  /// A rest state: which method, and the relaxation time of the relaxed one (ms).
+  struct RestStateChoice
+  {
+    RestStateMethod method = RestStateMethod::steady;
+    double relaxation_time = default_relaxation_time; ///< ms, used by `relaxed` only
+    /// A short text that identifies the choice, for cache keys and logs: "steady (rate < 1e-09/ms)"
+    /// or "relaxed 100 ms".
+    std::string describe() const;
+  };
+
+  /// The SteadyStateOptions of the steady rest state: the defaults, with ion_pool_states() held.
+  SteadyStateOptions rest_steady_state_options(const CellModel &model);
+
+  /**
+   * The rest state of @p model by @p choice: steady_state() with rest_steady_state_options(), or
+   * relaxed_initial_state() for the choice's relaxation time.
+   */
+  std::vector<double> rest_state(const CellModel &model, const RestStateChoice &choice);
 } // namespace musculus::cell

@@ -19,7 +19,7 @@ musculus_add_test(test_cell_model
   LABELS unit quick
   SIMD)
 musculus_add_test(test_cell_verification
-  SOURCES shorten_twitch_test.cc fast_scheme_test.cc hodgkin_huxley_test.cc
+  SOURCES shorten_twitch_test.cc fast_scheme_test.cc hodgkin_huxley_test.cc steady_state_test.cc
   LIBS musculus::cell
   LABELS verification quick
   SIMD)
