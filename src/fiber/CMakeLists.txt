@@ -11,5 +11,6 @@ add_library(musculus_fiber STATIC
 add_library(musculus::fiber ALIAS musculus_fiber)
 musculus_setup_target(musculus_fiber SIMD)
 target_link_libraries(musculus_fiber musculus::cell musculus::cellml musculus::io OpenMP::OpenMP_CXX
+  nlohmann_json::nlohmann_json
   SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixband_shared
   SUNDIALS::sunlinsolband_shared SUNDIALS::sunlinsolspgmr_shared)

@@ -4,7 +4,7 @@ musculus_add_test(test_fiber_cable
   LABELS verification quick
   SIMD)
 musculus_add_test(test_fiber
-  SOURCES fibre_test.cc
+  SOURCES fibre_test.cc rest_state_cache_test.cc
   LIBS musculus::fiber
   LABELS unit quick
   SIMD)

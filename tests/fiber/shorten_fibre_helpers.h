@@ -16,7 +16,7 @@ namespace
 {
   using namespace musculus::fiber;
 
-  /// A Shorten fibre of @p type with the default parameters (or @p prm) from its relaxed state.
+  /// A Shorten fibre of @p type with the default parameters (or @p prm) from its rest state.
   inline Fibre shorten_fibre(const std::string &type,
                              const double length,
                              const double ppm,
