@@ -9,6 +9,7 @@
 #include "io/csv.h"
 #include "io/input_error.h"
 
+#include <chrono>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -29,6 +30,7 @@ namespace musculus::app
       double dt              = cell::default_fast_dt;
       std::vector<std::string> settings;
       double relaxation_time    = 0.0;
+      bool steady_state         = false;
       double relative_tolerance = 1e-8;
       double absolute_tolerance = 1e-10;
     };
@@ -87,8 +89,26 @@ namespace musculus::app
       cvode_options.absolute_tolerance = options.absolute_tolerance;
       auto integrator = cell::make_cell_integrator(options.integrator, options.dt, cvode_options);
 
-      // Relaxation (if asked) uses the model with the parameters set, without stimulus.
-      std::vector<double> y = cell::relaxed_initial_state(*model, options.relaxation_time);
+      // Relaxation or the steady state (if asked) use the model with the parameters set, without
+      // stimulus.
+      std::vector<double> y;
+      if (options.steady_state)
+        {
+          if (options.relaxation_time > 0)
+            throw InputError("--steady-state and --relaxation-time exclude each other (two "
+                             "different starting states)");
+          const auto start = std::chrono::steady_clock::now();
+          const cell::SteadyState ss =
+            cell::steady_state(*model, cell::rest_steady_state_options(*model));
+          const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+          std::cout << "steady state of " << model->name() << ": reached after " << ss.time
+                    << " ms of relaxation (" << ss.n_steps << " CVODE steps, " << wall.count()
+                    << " s wall); largest scaled rate " << ss.scaled_rate << "/ms, state "
+                    << model->state_info()[ss.slowest].name << std::endl;
+          y = ss.y;
+        }
+      else
+        y = cell::relaxed_initial_state(*model, options.relaxation_time);
       model->set_own_stimulus(stimulus);
 
       std::vector<std::string> columns{"t"};
@@ -159,6 +179,11 @@ namespace musculus::app
                    "Start from the published state relaxed this long without stimulus (ms, SPEC.md "
                    "section 4); 0: the published initial values")
       ->capture_default_str();
+    command->add_flag("--steady-state",
+                      options->steady_state,
+                      "Start from the model's steady state without stimulus, its slow K+/Na+ pools "
+                      "held (SPEC.md section 4: the rest state of fibres and coupled runs); "
+                      "prints the relaxation it took");
     command->add_option("--rtol", options->relative_tolerance, "CVODE relative tolerance")
       ->capture_default_str();
     command->add_option("--atol", options->absolute_tolerance, "CVODE absolute tolerance")

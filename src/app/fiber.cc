@@ -82,10 +82,14 @@ namespace musculus::app
         throw InputError("--output-interval must be positive (ms)");
       fiber::check_firing_times(o.firings, o.duration);
 
-      const auto cell    = fiber::fibre_cell_model(o.type, prm);
+      io::create_directories(o.output_dir);
+      // The rest state of Coupling/Rest state (SPEC.md section 4), cached in the output directory.
+      const auto cell    = fiber::fibre_cell_model(o.type,
+                                                prm,
+                                                all.coupling.rest_choice(),
+                                                o.output_dir + "/rest_state.json");
       fiber::Fibre fibre = fiber::make_fibre(cell, prm, o.length, points);
       fibre.set_firing_times(o.firings);
-      io::create_directories(o.output_dir);
 
       std::vector<double> x = fibre.positions(), times;
       std::vector<std::vector<double>> V, A_2;

@@ -44,10 +44,21 @@ namespace musculus::app
       return true;
     }
 
+    /// The fibre type's cell model and rest state (Coupling/Rest state, SPEC.md section 4); with
+    /// --output-dir cached in DIR/rest_state.json.
+    fiber::FibreCellModel
+    cell_of(const std::string &type, const FiberCvOptions &o, const AllParameters &all)
+    {
+      return fiber::fibre_cell_model(type,
+                                     all.fibres,
+                                     all.coupling.rest_choice(),
+                                     o.output_dir.empty() ? "" : o.output_dir + "/rest_state.json");
+    }
+
     std::vector<double>
     study(const std::string &type, const FiberCvOptions &o, const AllParameters &all)
     {
-      const auto cell = fiber::fibre_cell_model(type, all.fibres);
+      const auto cell = cell_of(type, o, all);
       fiber::FibreGroup group;
       for (const double r : o.resolutions)
         {
@@ -95,6 +106,7 @@ namespace musculus::app
       std::vector<std::string> files;
       for (const auto &type : types)
         {
+          cell_of(type, o, all); // the rest state outside the timing
           const auto start = std::chrono::steady_clock::now();
           const auto cv    = study(type, o, all);
           const double wall =

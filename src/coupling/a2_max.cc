@@ -55,7 +55,6 @@ namespace musculus::coupling
   }
 
   A2Range cached_A2_range(const fiber::FibreCellModel &cell,
-                          const double relaxation_time,
                           const double rate_hz,
                           const double duration_ms,
                           const std::string &cache_file,
@@ -63,8 +62,8 @@ namespace musculus::coupling
   {
     std::ostringstream key;
     key.precision(12);
-    key << cell.type << " C_m=" << cell.cable.C_m << " relaxation=" << relaxation_time
-        << " rate=" << rate_hz << " duration=" << duration_ms;
+    key << cell.type << " model=" << cell.model_name << " C_m=" << cell.cable.C_m
+        << " rest=" << cell.rest.describe() << " rate=" << rate_hz << " duration=" << duration_ms;
 
     nlohmann::json cache = nlohmann::json::object();
     if (!cache_file.empty() && std::filesystem::exists(cache_file))
@@ -93,7 +92,8 @@ namespace musculus::coupling
       {
         cache[key.str()] = {{"type", cell.type},
                             {"C_m_uF_per_mm2", cell.cable.C_m},
-                            {"relaxation_time_ms", relaxation_time},
+                            {"model", cell.model_name},
+                            {"rest_state", cell.rest.describe()},
                             {"rate_hz", rate_hz},
                             {"duration_ms", duration_ms},
                             {"A2_max_uM", range.A2_max},

@@ -284,9 +284,18 @@ namespace musculus::coupling
     // Cell models and A_2^max per type (SPEC.md sections 4, 8).
     start                     = Clock::now();
     const char *type_names[2] = {"slow", "fast"};
+    io::create_directories(options.output_dir); // for rest_state.json
     for (unsigned int k = 0; k < 2; ++k)
       {
-        cells[k] = fiber::fibre_cell_model(type_names[k], p.fibres, p.coupling.relaxation_time);
+        bool rest_computed = false;
+        cells[k]           = fiber::fibre_cell_model(type_names[k],
+                                           p.fibres,
+                                           p.coupling.rest_choice(),
+                                           options.output_dir + "/rest_state.json",
+                                           &rest_computed);
+        if (log)
+          *log << "  rest state of " << type_names[k] << " fibres: " << cells[k].rest.describe()
+               << (rest_computed ? "" : ", cached") << std::endl;
         if (!cells[k].model->has_crossbridges())
           throw InputError("Fibres/Cell model " + std::string(type_names[k]) + ": the model '" +
                            cells[k].model->name() +
@@ -314,7 +323,6 @@ namespace musculus::coupling
             if (log)
               *log << "  A_2^max of " << type_names[k] << " fibres: " << std::flush;
             a2_range[k] = cached_A2_range(cells[k],
-                                          p.coupling.relaxation_time,
                                           p.coupling.tetanus_rate,
                                           p.coupling.tetanus_duration,
                                           options.output_dir + "/a2_max.json",
@@ -668,6 +676,7 @@ namespace musculus::coupling
           {"drive",
        drive ? drive->description() : "firing times from " + p.recruitment.firing_times_file},
           {"every_fibre", p.coupling.every_fibre},
+          {"rest_state", cell::to_string(p.coupling.rest_state)},
           {"relaxation_time_ms", p.coupling.relaxation_time},
           {"subtract_resting_A2", p.coupling.subtract_rest},
           {"A2_max_uM", {{"slow", a2_range[0].A2_max}, {"fast", a2_range[1].A2_max}}},

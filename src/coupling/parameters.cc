@@ -24,11 +24,22 @@ namespace musculus::coupling
       "Simulate every fibre as its own cable instead of one representative fibre per "
       "MU (the original's reduction). SPEC.md section 5.");
     prm.declare_entry(
+      "Rest state",
+      "steady",
+      dealii::Patterns::Selection("steady|relaxed"),
+      "Where the fibres and the A_2^max tetanus start: steady = the steady state of "
+      "each type's cell model without stimulus, its slow K+/Na+ pools held at their "
+      "published values (no state moves by more than 1e-6 of its size per second; cached "
+      "in the output directory as rest_state.json), relaxed = the published initial "
+      "values relaxed for Relaxation time (the former default, for comparisons). SPEC.md "
+      "section 4.");
+    prm.declare_entry(
       "Relaxation time",
       "100",
       Double(0),
-      "The fibres start from the cell model's published initial values integrated "
-      "without stimulus for this long (ms); 0 uses them as they are. SPEC.md section 4.");
+      "With Rest state = relaxed: the fibres start from the cell model's published "
+      "initial values integrated without stimulus for this long (ms); 0 uses them as "
+      "they are. Not used by Rest state = steady. SPEC.md section 4.");
     prm.declare_entry("A2 max slow",
                       "0",
                       Double(0),
@@ -64,6 +75,7 @@ namespace musculus::coupling
     time_step        = prm.get_double("Time step");
     end_time         = prm.get_double("End time");
     every_fibre      = prm.get_bool("Every fibre");
+    rest_state       = cell::rest_state_method_from_string(prm.get("Rest state"));
     relaxation_time  = prm.get_double("Relaxation time");
     A2_max_slow      = prm.get_double("A2 max slow");
     A2_max_fast      = prm.get_double("A2 max fast");

@@ -1,5 +1,7 @@
 #pragma once
 
+#include "cell/integrators.h"
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <string>
@@ -18,7 +20,11 @@ namespace musculus::coupling
     double end_time = 0.0;
     /// Simulate every fibre instead of one representative per MU (SPEC.md section 5).
     bool every_fibre = false;
-    /// Relaxation of the cell models' initial state before the run (ms), SPEC.md section 4.
+    /// Where the fibres start (SPEC.md section 4): the cell model's steady state (default) or the
+    /// published values relaxed for relaxation_time.
+    cell::RestStateMethod rest_state = cell::RestStateMethod::steady;
+    /// Relaxation of the cell models' initial state before the run (ms) with rest_state =
+    /// relaxed, SPEC.md section 4.
     double relaxation_time = 100.0;
     /// A_2^max (uM) per fibre type; 0: computed by a single-cell tetanus and cached.
     double A2_max_slow = 0.0;
@@ -28,6 +34,9 @@ namespace musculus::coupling
     double tetanus_duration = 500.0;
     /// Use (A_2 - A_2^rest)/(A_2^max - A_2^rest) instead of A_2/A_2^max (SPEC.md section 8 option).
     bool subtract_rest = false;
+
+    /// The rest state of the fibres and of the A_2^max tetanus: rest_state with relaxation_time.
+    cell::RestStateChoice rest_choice() const { return {rest_state, relaxation_time}; }
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm);

@@ -113,3 +113,29 @@ TEST(CellCommand, UnknownIntegratorAndStimulus)
   output = expect_failure("--stimulus double --output " + temp_file("x.csv"));
   EXPECT_NE(output.find("unknown stimulus"), std::string::npos) << output;
 }
+
+// If this fails, --steady-state does not start from the rest state of SPEC.md section 4 (the
+// Hodgkin–Huxley rest: V stays put without stimulus), does not say what the relaxation took, or
+// is accepted together with --relaxation-time.
+TEST(CellCommand, SteadyState)
+{
+  const std::string file = temp_file("steady.csv");
+  std::string output;
+  ASSERT_EQ(run_command(program() +
+                          " cell --model hodgkin-huxley --steady-state --stimulus none "
+                          "--duration 10 --output-interval 5 --output " +
+                          file,
+                        &output),
+            0)
+    << output;
+  EXPECT_NE(output.find("steady state of hodgkin-huxley: reached after"), std::string::npos)
+    << output;
+  const auto table = musculus::io::read_csv(file);
+  ASSERT_EQ(table.rows.size(), 3u);
+  EXPECT_TRUE(musculus::testing::approx(table.rows.back()[1], table.rows.front()[1], 1e-6))
+    << "V moved at rest";
+  const auto failure =
+    expect_failure("--steady-state --relaxation-time 1 --output " + temp_file("x.csv"));
+  EXPECT_NE(failure.find("--steady-state"), std::string::npos) << failure;
+  std::remove(file.c_str());
+}
