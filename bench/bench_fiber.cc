@@ -67,7 +67,7 @@ namespace
 static void BM_FastVsReference(benchmark::State &state)
 {
   const double length = state.range(0), duration = state.range(1);
-  fibre_cell_model("fast", FibreParameters()); // relaxed state computed outside the timing
+  fibre_cell_model("fast", FibreParameters()); // rest state computed outside the timing
   for (auto _ : state)
     {
       Fibre fast      = fibre("fast", length, 16),

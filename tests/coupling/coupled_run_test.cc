@@ -36,13 +36,13 @@ namespace
     ASSERT_GT(peak, 0.0) << "the force must rise after recruitment";
     for (std::size_t k = 0; k < f.t.size(); ++k)
       {
-        // Before the first firing nothing is activated: the force stays at the resting force. Not
-        // to round-off: the relaxed cell state (SPEC.md section 4) keeps relaxing for tens of
-        // seconds (resting force 0.889/0.820/0.755/0.591 N after 0.1/1/5/20 s of relaxation), so
-        // quick.prm relaxes for 1 s, after which the force drifts by about 7e-5 N/ms (1e-4 of the
-        // peak by the first firing at 5 ms). A firing or an activation leak moves it by >1e-2.
+        // Before the first firing nothing is activated: the force stays at the resting force.
+        // The fibres start from the steady state of SPEC.md section 4 (Coupling/Rest state =
+        // steady): measured |force above rest| <= 3e-8 N by the first firing at 5 ms (peak 3.1
+        // N); from the relaxed state it drifted by 7e-5 N/ms even after 1 s of relaxation. A
+        // firing or an activation leak moves it by >1e-2 of the peak.
         if (f.t[k] <= first)
-          EXPECT_LT(std::abs(f.above_rest[k]), 1e-3 * peak)
+          EXPECT_LT(std::abs(f.above_rest[k]), 1e-4 * peak)
             << "force changed before any firing, t = " << f.t[k];
         // The two attachments balance (no body force): sum of the reaction vectors ~ 0.
         const auto &r          = f.columns[k];
@@ -59,6 +59,7 @@ namespace
                              "summary.json",
                              "checkpoint.bin",
                              "a2_max.json",
+                             "rest_state.json",
                              "parameters.prm"})
       EXPECT_TRUE(std::filesystem::exists(dir + "/" + file)) << file << " missing";
     std::ifstream in(dir + "/summary.json");
@@ -67,6 +68,7 @@ namespace
          {"peak_force_N", "r2_published", "r2", "wall_time_s", "peak_memory_mb", "wall_time"})
       EXPECT_TRUE(s.contains(key)) << "summary.json lacks " << key;
     EXPECT_TRUE(s["completed"].get<bool>());
+    EXPECT_EQ(s["parameters"]["rest_state"].get<std::string>(), "steady");
     EXPECT_GT(s["parameters"]["A2_max_uM"]["fast"].get<double>(),
               s["parameters"]["A2_rest_uM"]["fast"].get<double>())
       << "the tetanus must reach more A_2 than rest";
