@@ -34,12 +34,13 @@ namespace musculus::mechanics
       "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
     prm.declare_entry(
       "Sigma ten ff",
-      "0.25",
+      "0.03",
       Patterns::Double(),
-      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0): the specific tension of "
-      "human "
-      "muscle, 250 +- 19 kN/m^2 (Narici, Landoni & Minetti 1992, Eur J Appl Physiol 65:438); the "
-      "seed prints 0.03 (scenarios/published-parameters.prm). SPEC.md sections 7, 8.");
+      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0), as the seed prints it. The "
+      "specific tension of human muscle is about 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & "
+      "Minetti 1992, Eur J Appl Physiol 65:438); at that value the isometric TA loses stability on "
+      "the descending limb of f_active near 35 % activation (doc/mechanics.md). SPEC.md sections 7, "
+      "8.");
     prm.declare_entry(
       "Optimal stretch",
       "1",

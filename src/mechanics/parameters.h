@@ -19,7 +19,7 @@ namespace musculus::mechanics
     double c1_kPa         = 6.352e-10; ///< Mooney-Rivlin c1 (kPa)
     double c2_kPa         = 3.627;     ///< Mooney-Rivlin c2 (kPa)
     double sigma_pass_MPa = 0.03;      ///< sigma_pass^ff (MPa)
-    double sigma_ten_MPa = 0.25; ///< sigma_ten^ff (MPa): human specific tension, Narici et al. 1992
+    double sigma_ten_MPa  = 0.03; ///< sigma_ten^ff (MPa), as printed (doc/mechanics.md)
     double lambda_opt    = 1.0;  ///< optimal fibre stretch
     std::vector<double> f_active_coefficients{-6.25, 12.5, -5.25}; ///< a2, a1, a0 of f_active(x)
     double f_active_min_x  = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
