@@ -93,6 +93,36 @@ namespace musculus::anatomy
     return ijk[g][0] + 3 * ijk[g][1] + 9 * ijk[g][2];
   }
 
+  std::array<unsigned int, 9> gmsh_quad9_face_nodes(const unsigned int face)
+  {
+    const unsigned int axis = face / 2, side = face % 2;
+    const unsigned int a = axis == 0 ? 1 : 0, b = axis == 2 ? 1 : 2; // in-face axes, increasing
+    // The cycle (0,0) (2,0) (2,2) (0,2) in (a, b) has the normal e_a x e_b: +axis for xi1 and xi3,
+    // -axis for xi2. Reverse it where that is not outward.
+    const bool forward               = (side == 1) != (axis == 1);
+    const unsigned int corners[4][2] = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+    unsigned int cycle[4][2];
+    for (unsigned int c = 0; c < 4; ++c)
+      {
+        const unsigned int k = forward ? c : (4 - c) % 4;
+        cycle[c][0]          = corners[k][0];
+        cycle[c][1]          = corners[k][1];
+      }
+    const unsigned int stride[3] = {1, 3, 9};
+    const auto index             = [&](const unsigned int pa, const unsigned int pb) {
+      return stride[axis] * 2 * side + stride[a] * pa + stride[b] * pb;
+    };
+    std::array<unsigned int, 9> nodes;
+    for (unsigned int c = 0; c < 4; ++c)
+      {
+        nodes[c]      = index(cycle[c][0], cycle[c][1]);
+        const auto &n = cycle[(c + 1) % 4];
+        nodes[4 + c]  = index((cycle[c][0] + n[0]) / 2, (cycle[c][1] + n[1]) / 2);
+      }
+    nodes[8] = index(1, 1);
+    return nodes;
+  }
+
   MuscleMesh read_cmiss(const std::string &ipnode_file, const std::string &ipelem_file)
   {
     // --- nodes ---
@@ -450,9 +480,8 @@ namespace musculus::anatomy
           mesh.compartment_names = compartment_names;
         }
 
-      // Faces by their sorted 9 node numbers (an internal face: the first element's), and the
-      // edges of faces.
-      std::map<std::vector<unsigned long>, ElementFace> faces;
+      // Faces by their sorted 9 node numbers: the one or two element faces with those nodes.
+      std::map<std::vector<unsigned long>, std::vector<ElementFace>> faces;
       for (unsigned int e = 0; e < mesh.elements.size(); ++e)
         for (unsigned int f = 0; f < 6; ++f)
           {
@@ -460,8 +489,25 @@ namespace musculus::anatomy
             for (const unsigned int n : face_node_indices(f))
               key.push_back(mesh.elements[e].node_numbers[n]);
             std::sort(key.begin(), key.end());
-            faces.emplace(key, ElementFace{e, f});
+            faces[key].push_back(ElementFace{e, f});
           }
+      // Of the element faces with a quadrangle's nodes, the one it points out of (its corners in
+      // the outward cycle of gmsh_quad9_face_nodes()), else the first.
+      const auto pick = [&](const std::vector<ElementFace> &candidates,
+                            const std::vector<unsigned long> &quad) {
+        for (const ElementFace &f : candidates)
+          {
+            const auto local = gmsh_quad9_face_nodes(f.face);
+            for (unsigned int c = 0; c < 4; ++c)
+              if (mesh.elements[f.element].node_numbers[local[c]] == quad[0])
+                {
+                  if (mesh.elements[f.element].node_numbers[local[(c + 1) % 4]] == quad[1])
+                    return f;
+                  break;
+                }
+          }
+        return candidates.front();
+      };
       const auto group_faces = [&](const std::string &group, std::vector<ElementFace> &list) {
         bool any = false;
         for (const GmshGroupElement &g : group_elements)
@@ -477,7 +523,7 @@ namespace musculus::anatomy
                                    std::to_string(g.tag) +
                                    " is no element face (expected the 9 nodes of a face of a "
                                    "27-node hexahedron)");
-                list.push_back(it->second);
+                list.push_back(pick(it->second, g.nodes));
               }
         return any;
       };

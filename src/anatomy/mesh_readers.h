@@ -49,7 +49,8 @@ namespace musculus::anatomy
    * "compartment:NAME" (compartments in the order of $PhysicalNames), "passive" (no fibres),
    * "fibres:+xi1", "fibres:-xi2", ... (the fibre direction of their hexahedra; hexahedra in none
    * keep +xi1); surface groups "origins" and "aponeurosis" of 9-node quadrangles (type 10), taken
-   * as the element faces with the same 9 nodes (an internal face once, from the first element);
+   * as the element faces with the same 9 nodes (an internal face from the element the quadrangle's
+   * normal points out of, see gmsh_quad9_face_nodes(); if neither, the first);
    * the curve group "insertion" of 3-node lines (type 8), taken as the edges of aponeurosis faces
    * with the same 3 nodes. Other element types and groups are ignored. A group face or edge that
    * is no element face (edge of an aponeurosis face), or a hexahedron in two fibre or compartment
@@ -63,6 +64,15 @@ namespace musculus::anatomy
    * {0, 1, 2} along the reference coordinates u, v, w).
    */
   unsigned int gmsh_hex27_to_lexicographic(unsigned int g);
+
+  /**
+   * The 9 local node indices (i + 3j + 9k) of face @p face of a hexahedron in Gmsh's 9-node
+   * quadrangle order (corners, edge midpoints 0-1, 1-2, 2-3, 3-0, centre), the corners cycling so
+   * that the quadrangle's normal (right-handed) points out of the element. An internal face thus
+   * has opposite cycles seen from its two elements: write_gmsh() writes a face this way from the
+   * element that lists it, and read_gmsh() gives a quadrangle to the element it points out of.
+   */
+  std::array<unsigned int, 9> gmsh_quad9_face_nodes(unsigned int face);
 
   /**
    * Reads a mesh by its file name: `X.ipnode` or `X.ipelem` reads both `X.ipnode` and `X.ipelem`,

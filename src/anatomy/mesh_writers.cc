@@ -101,13 +101,12 @@ namespace musculus::anatomy
       const long tag = group_tag(2, name);
       for (const ElementFace &f : faces)
         {
-          // Gmsh quad9 order: corners, edge midpoints (0-1, 1-2, 2-3, 3-0), centre, from the
-          // in-face lexicographic 3 x 3 grid.
-          static constexpr unsigned int order[9] = {0, 2, 8, 6, 1, 5, 7, 3, 4};
-          const auto local                       = face_node_indices(f.face);
+          // Gmsh quad9 order, pointing out of the listing element (read_gmsh() gives the face
+          // back to it).
+          const auto local = gmsh_quad9_face_nodes(f.face);
           std::vector<unsigned int> nodes(9);
           for (unsigned int n = 0; n < 9; ++n)
-            nodes[n] = mesh.elements[f.element].node_numbers[local[order[n]]];
+            nodes[n] = mesh.elements[f.element].node_numbers[local[n]];
           std::vector<unsigned int> key = nodes;
           std::sort(key.begin(), key.end());
           auto [it, inserted] = quads.try_emplace(key);

@@ -10,6 +10,7 @@ add_library(musculus_app STATIC
   firings.cc
   mechanics.cc
   run.cc
+  convert_mesh.cc
 )
 add_library(musculus::app ALIAS musculus_app)
 musculus_setup_target(musculus_app SIMD)

@@ -22,6 +22,7 @@ namespace musculus::app
   void add_firings_command(CLI::App &program);
   void add_mechanics_command(CLI::App &program);
   void add_run_command(CLI::App &program);
+  void add_convert_mesh_command(CLI::App &program);
 
 
   /**

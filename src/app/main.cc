@@ -29,6 +29,7 @@ int main(int argc, char **argv)
   musculus::app::add_firings_command(program);
   musculus::app::add_mechanics_command(program);
   musculus::app::add_run_command(program);
+  musculus::app::add_convert_mesh_command(program);
 
 
   const std::string command = argc > 1 ? std::string(argv[1]) : std::string();

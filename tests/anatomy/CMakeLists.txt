@@ -37,3 +37,9 @@ musculus_add_test(test_anatomy_force_path
   SOURCES force_path_test.cc
   LIBS musculus::anatomy
   LABELS verification quick)
+
+musculus_add_test(test_anatomy_convert_mesh
+  SOURCES convert_mesh_test.cc
+  LIBS musculus::anatomy musculus::io
+  LABELS verification quick
+  PROGRAM)
