@@ -236,7 +236,7 @@ namespace musculus::anatomy
     prm.enter_subsection("Anatomy");
     prm.declare_entry(
       "Mesh file",
-      "",
+      AnatomyParameters::default_mesh_file,
       dealii::Patterns::Anything(),
       "Muscle mesh: a CMISS X.ipnode (X.ipelem is read beside it) or a Gmsh .msh file with "
       "27-node hexahedra (its physical groups give fibres, compartments and force path, see "

@@ -57,7 +57,8 @@ namespace musculus::anatomy
   struct AnatomyParameters
   {
     /// Mesh file (.ipnode/.ipelem or .msh), or "template" (or empty) for the built-in template.
-    /// Default: the shipped Visible Human TA, data/tibialis_anterior.msh (SPEC.md section 1).
+    /// The entry's default is default_mesh_file, the shipped Visible Human TA (SPEC.md section 1);
+    /// a default-constructed struct (no parameter file read) has none: the template.
     std::string mesh_file;
     /// The value of "Mesh file" that selects the shipped TA mesh (looked up in data/).
     static constexpr const char *default_mesh_file = "tibialis_anterior.msh";

@@ -29,6 +29,9 @@ namespace
     return dir.string();
   }
 
+  /// Selects the built-in template (the default mesh is the shipped TA).
+  const std::string on_template = "-p 'Anatomy/Mesh file=template' ";
+
   /// Runs the command from the project root (scenario files name data relative to it).
   int run_motor_units(const std::string &arguments, std::string *output)
   {
@@ -128,7 +131,7 @@ TEST(MotorUnitsCommand, TemplateOutputsAreConsistent)
   std::string out;
   // The figure needs matplotlib (Debian's python3-matplotlib); without it the command warns only.
   const bool have_matplotlib = run_command("/usr/bin/python3 -c 'import matplotlib'") == 0;
-  ASSERT_EQ(run_motor_units("--output-dir " + dir, &out), 0) << out;
+  ASSERT_EQ(run_motor_units(on_template + "--output-dir " + dir, &out), 0) << out;
   check_outputs(dir, have_matplotlib);
   EXPECT_NE(out.find("motor units"), std::string::npos) << out;
 }
@@ -138,11 +141,17 @@ TEST(MotorUnitsCommand, SameSeedSameOutputDifferentSeedDifferentTerritories)
 {
   std::string out;
   const auto a = output_dir("seed_a"), b = output_dir("seed_b"), c = output_dir("seed_c");
-  ASSERT_EQ(run_motor_units("--no-plot -p 'General/Random seed=5' --output-dir " + a, &out), 0)
+  ASSERT_EQ(run_motor_units(on_template + "--no-plot -p 'General/Random seed=5' --output-dir " + a,
+                            &out),
+            0)
     << out;
-  ASSERT_EQ(run_motor_units("--no-plot -p 'General/Random seed=5' --output-dir " + b, &out), 0)
+  ASSERT_EQ(run_motor_units(on_template + "--no-plot -p 'General/Random seed=5' --output-dir " + b,
+                            &out),
+            0)
     << out;
-  ASSERT_EQ(run_motor_units("--no-plot -p 'General/Random seed=6' --output-dir " + c, &out), 0)
+  ASSERT_EQ(run_motor_units(on_template + "--no-plot -p 'General/Random seed=6' --output-dir " + c,
+                            &out),
+            0)
     << out;
   EXPECT_EQ(read_text(a + "/fibres.csv"), read_text(b + "/fibres.csv"));
   EXPECT_EQ(read_text(a + "/motor_units.csv"), read_text(b + "/motor_units.csv"));
@@ -156,20 +165,25 @@ TEST(MotorUnitsCommand, BadInputsFailNamingTheEntry)
   std::string out;
   const auto dir = output_dir("bad");
   EXPECT_EQ(run_motor_units(
-              "--no-plot -p 'Motor units/Number of motor units=1000000' --output-dir " + dir, &out),
+              on_template +
+                "--no-plot -p 'Motor units/Number of motor units=1000000' --output-dir " + dir,
+              &out),
             1)
     << out;
   EXPECT_NE(out.find("Number of motor units"), std::string::npos) << out;
   EXPECT_NE(out.find("fibres"), std::string::npos) << out;
   EXPECT_FALSE(fs::exists(dir + "/summary.json"));
 
-  EXPECT_EQ(
-    run_motor_units("--no-plot -p 'Motor units/Slow fibre fraction=1.5' --output-dir " + dir, &out),
-    1)
+  EXPECT_EQ(run_motor_units(on_template +
+                              "--no-plot -p 'Motor units/Slow fibre fraction=1.5' --output-dir " +
+                              dir,
+                            &out),
+            1)
     << out;
   EXPECT_NE(out.find("Slow fibre fraction"), std::string::npos) << out;
 
-  EXPECT_EQ(run_motor_units("--no-plot -p 'Motor units/Slow weighting centre=1,2' --output-dir " +
+  EXPECT_EQ(run_motor_units(on_template +
+                              "--no-plot -p 'Motor units/Slow weighting centre=1,2' --output-dir " +
                               dir,
                             &out),
             1)

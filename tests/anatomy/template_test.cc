@@ -114,12 +114,39 @@ TEST(Template, SameStructuresAsAReadMesh)
   EXPECT_EQ(build_ta_template(p).elements.size(), 2u * 3 * 2 * 1);
 }
 
-// Fails if the template is not the default geometry without a mesh file.
-TEST(Template, DefaultGeometryWithoutMeshFile)
+// Fails if 'Mesh file = template' (or an empty value) does not select the template.
+TEST(Template, OnRequest)
 {
-  const MuscleMesh m = build_muscle_mesh(musculus::testing::anatomy_parameters(""));
-  EXPECT_EQ(m.source, "built-in TA template");
-  EXPECT_EQ(m.elements.size(), 48u);
+  for (const std::string value : {"template", ""})
+    {
+      const MuscleMesh m = build_muscle_mesh(
+        musculus::testing::anatomy_parameters("", {"Anatomy/Mesh file=" + value}));
+      EXPECT_EQ(m.source, "built-in TA template");
+      EXPECT_EQ(m.elements.size(), 48u);
+    }
+}
+
+// Fails if the default muscle is not the shipped Visible Human TA (data/tibialis_anterior.msh,
+// found through the data directory from any working directory) with its anatomy from the physical
+// groups.
+TEST(DefaultMesh, IsTheShippedTibialisAnterior)
+{
+  const AnatomyParameters parameters = musculus::testing::anatomy_parameters("");
+  EXPECT_EQ(parameters.mesh_file, "tibialis_anterior.msh");
+  const MuscleMesh m = build_muscle_mesh(parameters);
+  EXPECT_NE(m.source.find("data/tibialis_anterior.msh"), std::string::npos) << m.source;
+  EXPECT_EQ(m.elements.size(), 39u);
+  EXPECT_EQ(m.compartment_names, (std::vector<std::string>{"superficial", "deep"}));
+  unsigned int n_muscle = 0;
+  for (const Element &e : m.elements)
+    n_muscle += e.fibre.is_muscle();
+  EXPECT_EQ(n_muscle, 12u);
+  EXPECT_EQ(m.force_path.aponeurosis.size(), 8u);
+  EXPECT_EQ(m.force_path.origins.size(), 12u);
+  EXPECT_EQ(m.force_path.insertion.size(), 1u);
+  EXPECT_THROW(build_muscle_mesh(
+                 musculus::testing::anatomy_parameters("", {"Anatomy/Mesh file=no_such_mesh.msh"})),
+               InputError);
 }
 
 // Fails if the template's force path (SPEC.md section 7) is not where its fibres pull: the
