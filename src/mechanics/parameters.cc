@@ -39,7 +39,8 @@ namespace musculus::mechanics
       "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0), as the seed prints it. The "
       "specific tension of human muscle is about 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & "
       "Minetti 1992, Eur J Appl Physiol 65:438); at that value the isometric TA loses stability on "
-      "the descending limb of f_active near 35 % activation (doc/mechanics.md). SPEC.md sections 7, "
+      "the descending limb of f_active near 35 % activation (doc/mechanics.md). SPEC.md sections "
+      "7, "
       "8.");
     prm.declare_entry(
       "Optimal stretch",
@@ -134,9 +135,11 @@ namespace musculus::mechanics
                       "7.");
     prm.declare_entry(
       "Force transmission",
-      "tendon",
+      "end faces",
       Patterns::Selection("tendon|rigid insertion|end faces"),
-      "How force gets from the fibres to the bones (SPEC.md section 7): tendon = the origins held, "
+      "How force gets from the fibres to the bones (SPEC.md section 7; doc/mechanics.md says why "
+      "the "
+      "default is still end faces): tendon = the origins held, "
       "the aponeurosis and tendon an elastic membrane on the aponeurosis faces, the insertion (the "
       "tendon's end) held; the tendon force is the reaction at the insertion. rigid insertion = "
       "the "

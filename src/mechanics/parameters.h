@@ -19,8 +19,8 @@ namespace musculus::mechanics
     double c1_kPa         = 6.352e-10; ///< Mooney-Rivlin c1 (kPa)
     double c2_kPa         = 3.627;     ///< Mooney-Rivlin c2 (kPa)
     double sigma_pass_MPa = 0.03;      ///< sigma_pass^ff (MPa)
-    double sigma_ten_MPa  = 0.03; ///< sigma_ten^ff (MPa), as printed (doc/mechanics.md)
-    double lambda_opt    = 1.0;  ///< optimal fibre stretch
+    double sigma_ten_MPa  = 0.03;      ///< sigma_ten^ff (MPa), as printed (doc/mechanics.md)
+    double lambda_opt     = 1.0;       ///< optimal fibre stretch
     std::vector<double> f_active_coefficients{-6.25, 12.5, -5.25}; ///< a2, a1, a0 of f_active(x)
     double f_active_min_x  = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
     double f_active_max_x  = 1.4;  ///< f_active = 0 above this x
@@ -47,7 +47,7 @@ namespace musculus::mechanics
     // Boundary conditions and force transmission (SPEC.md section 7)
     double prescribed_displacement_mm =
       0.0; ///< of the insertion (or second end face), > 0 lengthens
-    std::string force_transmission  = "tendon"; ///< "tendon", "rigid insertion" or "end faces"
+    std::string force_transmission  = "end faces"; ///< "tendon", "rigid insertion" or "end faces"
     double aponeurosis_thickness_mm = 1.0;      ///< sheet thickness of aponeurosis and tendon
     double tendon_modulus_MPa       = 1200.0;   ///< along the collagen (Maganaris & Paul 1999)
     double sheet_modulus_MPa        = 12.0;     ///< isotropic in-plane modulus of the sheet

@@ -15,3 +15,9 @@ musculus_add_test(test_mechanics_convergence
   LIBS musculus::mechanics
   LABELS verification quick
   MPI)
+# The tendon force of the template and the shipped TA at full activation (about 40 s).
+musculus_add_test(test_mechanics_muscle_force
+  SOURCES muscle_force_test.cc
+  LIBS musculus::mechanics musculus::anatomy
+  LABELS verification quick
+  MPI)
