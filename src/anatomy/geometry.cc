@@ -341,7 +341,7 @@ namespace musculus::anatomy
                        (upper_end ? "upper" : "lower") +
                        " end along the principal axis; raise 'Anatomy/Attachment tolerance', "
                        "set 'Anatomy/Insertion end', or give 'Anatomy/Insertion' explicitly");
-    // Keep the order of the aponeurosis faces (the map orders by node numbers).
+    // A deterministic order independent of node numbers: by element index, then faces.
     std::sort(insertion.begin(), insertion.end(), [](const ElementEdge &a, const ElementEdge &b) {
       return std::tie(a.element, a.face, a.other_face) < std::tie(b.element, b.face, b.other_face);
     });

@@ -593,10 +593,24 @@ namespace musculus::anatomy
       if (token != "$End" + name)
         throw InputError(tokens.location() + ": expected $End" + name + ", found '" + token + "'");
     };
+    // Format 2.2 lists an element once per physical group it is in: merge the repetitions.
+    std::map<long, std::size_t> hex_of_tag;
     const auto read_hex = [&](const long tag, const std::vector<long> &groups) {
       std::array<unsigned long, 27> gmsh_nodes;
       for (unsigned int g = 0; g < 27; ++g)
         gmsh_nodes[g] = tokens.integer("a node tag of element " + std::to_string(tag));
+      const auto known = hex_of_tag.find(tag);
+      if (known != hex_of_tag.end())
+        {
+          if (hexes[known->second].second != gmsh_nodes)
+            throw InputError(tokens.location() + ": element " + std::to_string(tag) +
+                             " is defined twice with different nodes");
+          hex_groups[known->second].insert(hex_groups[known->second].end(),
+                                           groups.begin(),
+                                           groups.end());
+          return;
+        }
+      hex_of_tag[tag] = hexes.size();
       hexes.emplace_back(tag, gmsh_nodes);
       hex_locations.push_back(tokens.location());
       hex_groups.push_back(groups);

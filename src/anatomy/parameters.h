@@ -49,10 +49,11 @@ namespace musculus::anatomy
 
   /**
    * Subsection "Anatomy": the muscle geometry and fibres (SPEC.md sections 1 and 2). CMISS and Gmsh
-   * meshes carry neither fibre directions nor compartments: these entries give them.
+   * meshes carry neither fibre directions nor compartments: these entries give them (Gmsh meshes
+   * may carry them, and the force path, as physical groups; non-empty entries override those).
    *
-   * Relative paths (Mesh file) resolve against the current working directory: the scenario files
-   * are written to be run from the project root.
+   * Relative paths (Mesh file) resolve against the current working directory, then against the
+   * project's data/ directory (resolve_mesh_file(), anatomy/geometry.h).
    */
   struct AnatomyParameters
   {

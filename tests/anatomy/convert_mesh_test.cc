@@ -171,6 +171,47 @@ TEST(GmshGroups, GroupsNamingNoFaceOrEdge)
                      {"bad_edge.msh", "physical group 'insertion'", "no edge"});
 }
 
+// Fails if format 2.2 groups are lost: there an element carries one physical tag and is listed
+// once per group (compartment and fibre direction), which must give one element with both.
+TEST(GmshGroups, Format22ListsAnElementOncePerGroup)
+{
+  // One unit cube; Gmsh hex27 node g at reference position ref[g] (-1, 0, 1 per axis).
+  static const int ref[27][3] = {{-1, -1, -1}, {1, -1, -1}, {1, 1, -1}, {-1, 1, -1}, {-1, -1, 1},
+                                 {1, -1, 1},   {1, 1, 1},   {-1, 1, 1}, {0, -1, -1}, {-1, 0, -1},
+                                 {-1, -1, 0},  {1, 0, -1},  {1, -1, 0}, {0, 1, -1},  {1, 1, 0},
+                                 {-1, 1, 0},   {0, -1, 1},  {-1, 0, 1}, {1, 0, 1},   {0, 1, 1},
+                                 {0, 0, -1},   {0, -1, 0},  {-1, 0, 0}, {1, 0, 0},   {0, 1, 0},
+                                 {0, 0, 1},    {0, 0, 0}};
+  const std::string file      = temporary_path("groups22.msh");
+  {
+    std::ofstream out(file);
+    out << "$MeshFormat\n2.2 0 8\n$EndMeshFormat\n$PhysicalNames\n3\n3 1 \"compartment:a\"\n"
+           "3 2 \"fibres:-xi2\"\n2 3 \"aponeurosis\"\n$EndPhysicalNames\n$Nodes\n27\n";
+    for (int g = 0; g < 27; ++g)
+      out << g + 1 << " " << 0.5 * (ref[g][0] + 1) << " " << 0.5 * (ref[g][1] + 1) << " "
+          << 0.5 * (ref[g][2] + 1) << "\n";
+    out << "$EndNodes\n$Elements\n3\n";
+    for (int group = 1; group <= 2; ++group)
+      {
+        out << "7 12 2 " << group << " 1";
+        for (int g = 1; g <= 27; ++g)
+          out << " " << g;
+        out << "\n";
+      }
+    // The face y = 0 (nodes with ref[.][1] == -1), as a quadrangle in the aponeurosis group.
+    out << "8 10 2 3 1 1 2 6 5 9 13 17 11 22\n$EndElements\n";
+  }
+  FileAnatomy anatomy;
+  const MuscleMesh m = read_gmsh(file, &anatomy);
+  ASSERT_EQ(m.elements.size(), 1u);
+  EXPECT_TRUE(anatomy.fibres && anatomy.compartments && anatomy.aponeurosis);
+  EXPECT_EQ(m.elements[0].fibre.axis, 1);
+  EXPECT_TRUE(m.elements[0].fibre.reversed);
+  EXPECT_EQ(m.compartment_names, (std::vector<std::string>{"a"}));
+  ASSERT_EQ(m.force_path.aponeurosis.size(), 1u);
+  EXPECT_EQ(m.force_path.aponeurosis[0].face, 2u);
+}
+
 // Fails if `musculus convert-mesh` loses anything of the CMISS TA with the scenario's anatomy, or
 // if the committed data/tibialis_anterior.msh is not a fresh conversion.
 TEST(ConvertMesh, VisibleHumanTaRoundTripAndShippedFile)
