@@ -236,12 +236,13 @@ namespace musculus::anatomy
     prm.enter_subsection("Anatomy");
     prm.declare_entry(
       "Mesh file",
-      AnatomyParameters::default_mesh_file,
+      "template",
       dealii::Patterns::Anything(),
       "Muscle mesh: a CMISS X.ipnode (X.ipelem is read beside it) or a Gmsh .msh file with "
       "27-node hexahedra (its physical groups give fibres, compartments and force path, see "
       "doc/anatomy.md); 'template' (or empty): the built-in tibialis anterior template. "
-      "Default: the shipped Visible Human TA, data/tibialis_anterior.msh. A relative path "
+      "The shipped Visible Human TA is 'tibialis_anterior.msh' (data/; not yet the default: "
+      "doc/mechanics.md). A relative path "
       "resolves against the current working directory, then against the project's data/ "
       "directory. SPEC.md section 1.");
     prm.declare_entry(

@@ -681,6 +681,8 @@ namespace musculus::coupling
           {"subtract_resting_A2", p.coupling.subtract_rest},
           {"A2_max_uM", {{"slow", a2_range[0].A2_max}, {"fast", a2_range[1].A2_max}}},
           {"A2_rest_uM", {{"slow", a2_range[0].A2_rest}, {"fast", a2_range[1].A2_rest}}},
+          {"force_transmission", p.mechanics.force_transmission},
+          {"sigma_ten_MPa", p.mechanics.sigma_ten_MPa},
           {"threads", p.n_threads}};
     unsigned long n_cable_points = 0;
     for (unsigned int k = 0; k < group.n_fibres(); ++k)

@@ -129,9 +129,11 @@ TEST(Template, OnRequest)
 // Fails if the default muscle is not the shipped Visible Human TA (data/tibialis_anterior.msh,
 // found through the data directory from any working directory) with its anatomy from the physical
 // groups.
-TEST(DefaultMesh, IsTheShippedTibialisAnterior)
+TEST(DefaultMesh, ShippedTibialisAnteriorIsFoundByName)
 {
-  const AnatomyParameters parameters = musculus::testing::anatomy_parameters("");
+  EXPECT_TRUE(AnatomyParameters::is_template(musculus::testing::anatomy_parameters("").mesh_file));
+  const AnatomyParameters parameters = musculus::testing::anatomy_parameters(
+    "", {std::string("Anatomy/Mesh file=") + AnatomyParameters::default_mesh_file});
   EXPECT_EQ(parameters.mesh_file, "tibialis_anterior.msh");
   const MuscleMesh m = build_muscle_mesh(parameters);
   EXPECT_NE(m.source.find("data/tibialis_anterior.msh"), std::string::npos) << m.source;
