@@ -8,11 +8,30 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <gtest/gtest.h>
+
 #include <string>
 #include <vector>
 
 namespace musculus::testing
 {
+  /// Expects an InputError whose message contains every one of @p parts.
+  template <typename F>
+  void expect_input_error(F &&f, const std::vector<std::string> &parts)
+  {
+    try
+      {
+        f();
+        ADD_FAILURE() << "expected an InputError";
+      }
+    catch (const InputError &e)
+      {
+        for (const std::string &part : parts)
+          EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
+            << "'" << part << "' not in: " << e.what();
+      }
+  }
+
   /**
    * The "Anatomy" parameters of a parameter file (other subsections skipped, so these tests depend
    * only on musculus::anatomy), with `Anatomy/Entry=value` overrides; an empty @p file gives the

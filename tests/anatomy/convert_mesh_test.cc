@@ -14,6 +14,7 @@
 
 using namespace musculus;
 using namespace musculus::anatomy;
+using musculus::testing::expect_input_error;
 using musculus::testing::run_command;
 using musculus::testing::temporary_path;
 
@@ -30,21 +31,6 @@ namespace
     return text.str();
   }
 
-  template <typename F>
-  void expect_input_error(F &&f, const std::vector<std::string> &parts)
-  {
-    try
-      {
-        f();
-        ADD_FAILURE() << "expected an InputError";
-      }
-    catch (const InputError &e)
-      {
-        for (const std::string &part : parts)
-          EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-            << "'" << part << "' not in: " << e.what();
-      }
-  }
 
   /// The mesh file @p file read with its groups and completed with default Anatomy parameters.
   MuscleMesh read_with_groups(const std::string &file, std::vector<std::string> overrides = {})

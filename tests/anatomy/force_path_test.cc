@@ -11,6 +11,7 @@
 
 using namespace musculus;
 using namespace musculus::anatomy;
+using musculus::testing::expect_input_error;
 
 namespace
 {
@@ -32,21 +33,6 @@ namespace
     return cmiss_mesh(overrides);
   }
 
-  template <typename F>
-  void expect_input_error(F &&f, const std::vector<std::string> &parts)
-  {
-    try
-      {
-        f();
-        ADD_FAILURE() << "expected an InputError";
-      }
-    catch (const InputError &e)
-      {
-        for (const std::string &part : parts)
-          EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-            << "'" << part << "' not in: " << e.what();
-      }
-  }
 
   std::set<std::pair<unsigned int, unsigned int>> numbered(const MuscleMesh &m,
                                                            const std::vector<ElementFace> &faces)

@@ -14,6 +14,7 @@
 using namespace musculus;
 using namespace musculus::anatomy;
 using musculus::testing::approx;
+using musculus::testing::expect_input_error;
 
 namespace
 {
@@ -103,22 +104,6 @@ namespace
     return temporary(name);
   }
 
-  /// Expects an InputError whose message contains every one of @p parts.
-  template <typename F>
-  void expect_input_error(F &&f, const std::vector<std::string> &parts)
-  {
-    try
-      {
-        f();
-        ADD_FAILURE() << "expected an InputError";
-      }
-    catch (const InputError &e)
-      {
-        for (const std::string &part : parts)
-          EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-            << "'" << part << "' not in: " << e.what();
-      }
-  }
 
   /// Copies the TA ipnode/ipelem to a temporary pair, @p edit changing the lines of one of them.
   std::string edited_ta(const std::string &name,

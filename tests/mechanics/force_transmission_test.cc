@@ -170,7 +170,9 @@ TEST(ForceTransmission, StiffLayerAddsItsAnalyticMembraneForce)
       mesh.force_path.origins     = {{0, 0}, {2, 0}};
       mesh.force_path.insertion   = {{1, 3, 1}};
       SolverSettings s;
-      s.newton_tolerance = 1e-13;
+      // The state is exact in the discrete space; the residual's round-off floor is set by the
+      // layer's stiffness (1200 MPa), so 1e-11 of the muscle's stress scale, not 1e-13.
+      s.newton_tolerance = 1e-11;
       s.transmission     = layer ? ForceTransmission::tendon : ForceTransmission::end_faces;
       s.aponeurosis      = sheet();
       s.line_of_action   = Tensor<1, 3>({-1.0, 0.0, 0.0});

@@ -307,7 +307,7 @@ TEST(MechanicsSolver, RejectsBadMeshes)
   auto mesh = make_block_mesh(Point<3>(2, 1, 1), {{2, 1, 1}});
   auto none = mesh;
   none.attachments[1].clear();
-  expect_error(none, "has no second tendon attachment");
+  expect_error(none, "has no second end-face attachment");
   auto missing = mesh;
   missing.attachments[0].push_back(anatomy::ElementFace{7, 0});
   expect_error(missing, "(element index 7, face 0) does not exist");
