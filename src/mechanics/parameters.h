@@ -48,10 +48,10 @@ namespace musculus::mechanics
     double prescribed_displacement_mm =
       0.0; ///< of the insertion (or second end face), > 0 lengthens
     std::string force_transmission  = "end faces"; ///< "tendon", "rigid insertion" or "end faces"
-    double aponeurosis_thickness_mm = 1.0;      ///< sheet thickness of aponeurosis and tendon
-    double tendon_modulus_MPa       = 1200.0;   ///< along the collagen (Maganaris & Paul 1999)
-    double sheet_modulus_MPa        = 12.0;     ///< isotropic in-plane modulus of the sheet
-    std::vector<double> line_of_action;         ///< tendon's line of action; empty: computed
+    double aponeurosis_thickness_mm = 1.0;         ///< sheet thickness of aponeurosis and tendon
+    double tendon_modulus_MPa       = 1200.0;      ///< along the collagen (Maganaris & Paul 1999)
+    double sheet_modulus_MPa        = 12.0;        ///< isotropic in-plane modulus of the sheet
+    std::vector<double> line_of_action;            ///< tendon's line of action; empty: computed
 
     // Mesh: "anatomy" (the Anatomy subsection: a read mesh or the TA template) or "block"
     // (generated)

@@ -1,5 +1,5 @@
-// The tendon force of the two muscles against the fibres' ideal isometric force (SPEC.md section 7):
-// the built-in TA template and the shipped Visible Human TA under uniform full activation.
+// The tendon force of the two muscles against the fibres' ideal isometric force (SPEC.md section
+// 7): the built-in TA template and the shipped Visible Human TA under uniform full activation.
 #include "anatomy/architecture.h"
 #include "anatomy/fibre_embedding.h"
 #include "anatomy/geometry.h"
@@ -35,9 +35,10 @@ namespace
     const double ratio      = solver.attachment_forces()[0].along_line / ideal;
     std::cout << mesh.source << ": " << architecture.n_fibres << " fibres, PCSA "
               << architecture.pcsa << " mm^2, mean pennation " << architecture.mean_pennation
-              << " deg; " << (mode == ForceTransmission::tendon          ? "tendon" :
-                              mode == ForceTransmission::rigid_insertion ? "rigid insertion" :
-                                                                           "end faces")
+              << " deg; "
+              << (mode == ForceTransmission::tendon            ? "tendon"
+                  : mode == ForceTransmission::rigid_insertion ? "rigid insertion"
+                                                               : "end faces")
               << ": F = " << solver.attachment_forces()[0].along_line << " N, ideal " << ideal
               << " N, F / ideal = " << ratio << ", " << solver.n_newton_iterations()
               << " Newton iterations" << std::endl;
