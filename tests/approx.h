@@ -32,6 +32,16 @@ namespace musculus::testing
     return ::testing::AssertionFailure() << out.str();
   }
 
+/**
+ * Skips the calling test when the shared reference data (SPEC.md section 12, `../shared/data`
+ * beside the project) are absent, as in a user's clone; CI, which has them, runs the test.
+ */
+#define MUSCULUS_REQUIRE_SHARED_DATA()                                                         \
+  if (!std::filesystem::exists(MUSCULUS_SHARED_DATA))                                          \
+  GTEST_SKIP() << "reference data " << MUSCULUS_SHARED_DATA                                    \
+               << " absent (a clone without ../shared): this check of the published files is " \
+                  "skipped"
+
   /// Path of a file in the shared reference data (SPEC.md section 12).
   inline std::string shared_data(const std::string &relative)
   {

@@ -40,6 +40,7 @@ namespace
 // Fails if the reader groups points into fibres wrongly (the fibre number restarts per element).
 TEST(Exgrid, ReadsFibresAndMotorUnits)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const FibreSet &f = fibres();
   EXPECT_EQ(f.fibres.size(), 768u);
   std::size_t n_points = 0;
@@ -69,6 +70,7 @@ TEST(Exgrid, ReadsFibresAndMotorUnits)
 // point of the element).
 TEST(Exgrid, EveryPointInsideItsElement)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const MuscleMesh &m    = mesh();
   unsigned int n_outside = 0;
   double max_outside = 0, max_elsewhere = 0;
@@ -109,6 +111,7 @@ TEST(Exgrid, EveryPointInsideItsElement)
 // increases or decreases monotonically); fails if the map's axes or node order are permuted.
 TEST(Exgrid, PointsFollowXi1)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const MuscleMesh &m = mesh();
   double max_spread   = 0;
   for (const Fibre &fibre : fibres().fibres)
@@ -148,6 +151,7 @@ TEST(Exgrid, PointsFollowXi1)
 // xi axes are swapped or reversed (which the [0,1]^3 check alone cannot see).
 TEST(Exgrid, NearestGaussPointMatchesFile)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   std::ifstream in(musculus::testing::shared_data("tibialis_anterior/EntireTA.exgrid"));
   std::string line;
   std::getline(in, line);

@@ -46,6 +46,7 @@ namespace
 // Fails if the pool regroups, drops or renumbers the file's MUs.
 TEST(GivenMotorUnits, PoolOfThePublishedFibreSetKeepsItsMotorUnits)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const MuscleMesh mesh  = musculus::testing::ta_mesh();
   const FibreSet fibres  = read_exgrid(exgrid_file(), mesh);
   const MotorUnitPool mu = motor_unit_pool_of_given_fibres(fibres, exgrid_file());

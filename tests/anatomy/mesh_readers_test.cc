@@ -185,6 +185,7 @@ TEST(GmshReader, BadInputs)
 // Bad CMISS inputs, each with the file and line or element in the message.
 TEST(CmissReader, BadInputs)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   // Truncated node file: the last node loses its coordinates.
   expect_input_error(
     [&] {

@@ -62,6 +62,7 @@ namespace
 // from rest, differs from the published value. This documents the file's deviation.
 TEST(CellmlHodgkinHuxley, RhsEqualsPublishedEquations)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const CellmlCellModel model(shared_data("cellml/hodgkin_huxley_1952.cellml"));
   ASSERT_EQ(model.n_states(), 4u);
   const std::vector<std::string> names = {"V", "m", "h", "n"};
@@ -90,6 +91,7 @@ TEST(CellmlHodgkinHuxley, RhsEqualsPublishedEquations)
 // 10 <= t <= 10.5 ms in the file) is not switched as documented in CellmlCellModel.
 TEST(CellmlHodgkinHuxley, AppliedCurrentAndOwnStimulus)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   CellmlCellModel model(shared_data("cellml/hodgkin_huxley_1952.cellml"));
   const auto y = test_states()[1];
   double dydt[4], expected[4];
@@ -128,6 +130,7 @@ TEST(CellmlHodgkinHuxley, AppliedCurrentAndOwnStimulus)
 // If this fails, the batched right-hand side differs from the scalar one in some lane.
 TEST(CellmlHodgkinHuxley, BatchEqualsScalar)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const CellmlCellModel model(shared_data("cellml/hodgkin_huxley_1952.cellml"));
   constexpr std::size_t lanes = Batch::size;
   std::vector<std::array<double, lanes>> y(4);

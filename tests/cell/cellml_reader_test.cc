@@ -101,6 +101,7 @@ namespace
 // them in commented-out blocks, so a plain grep overcounts it).
 TEST(CellmlReader, StateCountsOfTheFourFiles)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const std::vector<std::pair<std::string, unsigned int>> files = {
     {"shorten_ocallaghan_davidson_soboleva_2007.cellml", 56},
     {"shorten_slow_twitch_TK_2014_12_08.cellml", 57},
@@ -131,6 +132,7 @@ TEST(CellmlReader, StateCountsOfTheFourFiles)
 // (values as in the files; the slow-twitch differences listed in shared/data/README.md).
 TEST(CellmlReader, NamesValuesAndTheSlowTwitchDifferences)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const auto fast =
     read_cellml(shared_data("cellml/shorten_ocallaghan_davidson_soboleva_2007.cellml"));
   const auto slow = read_cellml(shared_data("cellml/shorten_slow_twitch_TK_2014_12_08.cellml"));
@@ -169,6 +171,7 @@ TEST(CellmlReader, NamesValuesAndTheSlowTwitchDifferences)
 // order).
 TEST(CellmlReader, AlgebraicEquationsInEvaluationOrder)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   for (const std::string file : {"shorten_ocallaghan_davidson_soboleva_2007.cellml",
                                  "shorten_slow_twitch_TK_2014_12_08.cellml",
                                  "shorten_mod_2011_07_04.cellml",
@@ -513,6 +516,7 @@ TEST(CellmlReader, ClearErrorsForMalformedInput)
 // of parameters by name misbehaves.
 TEST(CellmlCellModel, FindsPotentialCapacitanceAndStimulus)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   CellmlCellModel fast(shared_data("cellml/shorten_ocallaghan_davidson_soboleva_2007.cellml"));
   EXPECT_EQ(fast.name(), "Fast_Twitch");
   EXPECT_EQ(fast.n_states(), 56u);

@@ -181,6 +181,7 @@ namespace
 // than the published CellML model, or a parameter differs from the file (each listed).
 TEST(ShortenVsCellml, FastStatesAndParameters)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const Comparison c("shorten-fast", fast_file);
   ASSERT_EQ(c.builtin->n_states(), 56u);
   ASSERT_EQ(c.cellml->n_states(), 56u);
@@ -206,6 +207,7 @@ TEST(ShortenVsCellml, FastStatesAndParameters)
 // differs.
 TEST(ShortenVsCellml, FastRhsAlongTwitch)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const Comparison c("shorten-fast", fast_file);
   compare_along_twitch(c, 150.0, "shorten-fast");
 }
@@ -215,6 +217,7 @@ TEST(ShortenVsCellml, FastRhsAlongTwitch)
 // (I_HH is 0 at exactly t = 0.5, the condition being t < 0.5), and between pulses.
 TEST(ShortenVsCellml, FastOwnStimulusEqualsFileStimulus)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   Comparison c("shorten-fast", fast_file);
   c.builtin->set_own_stimulus(OwnStimulus::periodic);
   c.cellml->set_own_stimulus(OwnStimulus::periodic);
@@ -239,6 +242,7 @@ TEST(ShortenVsCellml, FastOwnStimulusEqualsFileStimulus)
 // so the built-in own stimulus is none).
 TEST(ShortenVsCellml, SlowStatesParametersAndRhsAlongTwitch)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const Comparison c("shorten-slow", slow_file);
   ASSERT_EQ(c.builtin->n_states(), 56u);
   ASSERT_EQ(c.cellml->n_states(), 57u);
@@ -254,6 +258,7 @@ TEST(ShortenVsCellml, SlowStatesParametersAndRhsAlongTwitch)
 // values, or the rates at rest and along an action potential).
 TEST(ShortenVsCellml, HodgkinHuxleyAlongActionPotential)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const Comparison c("hodgkin-huxley", hh_file);
   ASSERT_EQ(c.builtin->n_states(), 4u);
   const auto y_builtin = c.builtin->initial_state(), y_cellml = c.cellml->initial_state();
@@ -268,6 +273,7 @@ TEST(ShortenVsCellml, HodgkinHuxleyAlongActionPotential)
 // the twitch.
 TEST(ShortenVsCellml, DetectsAOnePpmParameterChange)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   Comparison c("shorten-fast", fast_file);
   c.builtin->set_parameter("g_K_bar", c.builtin->parameter("g_K_bar") * (1 + 1e-6));
   std::string differences;

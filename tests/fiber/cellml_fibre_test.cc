@@ -17,6 +17,7 @@ using musculus::testing::approx;
 
 TEST(CellmlFibre, HodgkinHuxleyFileEqualsTheBuiltInModelAlongAFibre)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   FibreParameters built_in, from_file;
   built_in.cell_model_fast  = "hodgkin-huxley";
   from_file.cell_model_fast = musculus::testing::shared_data("cellml/hodgkin_huxley_1952.cellml");
