@@ -139,9 +139,9 @@ namespace musculus::mechanics
    * \f[ \int_{\Omega_0} S : \mathrm{sym}(F^T \nabla_0 v)\,dV = 0,\qquad
    *     -\int_{\Omega_0} q\,(J - 1)\,dV = 0 \f]
    * whose Jacobian is symmetric (indefinite). With ForceTransmission::tendon the aponeurosis adds
-   * \f$\int_{\Gamma_0} S_m : \delta E\,dA\f$ over its faces (AponeurosisMaterial, evaluated with the
-   * solid's shape functions on the faces). Reactions on the supports are the unconstrained residual
-   * summed over their displacement DoFs.
+   * \f$\int_{\Gamma_0} S_m : \delta E\,dA\f$ over its faces (AponeurosisMaterial, evaluated with
+   * the solid's shape functions on the faces). Reactions on the supports are the unconstrained
+   * residual summed over their displacement DoFs.
    *
    * Owns its mesh (a copy) and all data; the MuscleMesh given to the constructor may be destroyed.
    */
