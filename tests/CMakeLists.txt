@@ -54,3 +54,9 @@ add_subdirectory(fiber)
 add_subdirectory(mechanics)
 add_subdirectory(recruitment)
 add_subdirectory(regression)
+
+# tools/run_study.py over several seeds: its tables from a fake study, no simulation (plain Python).
+if(Python3_Interpreter_FOUND)
+  add_test(NAME tools.run_study COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tools/run_study_test.py)
+  set_tests_properties(tools.run_study PROPERTIES LABELS "unit;quick" TIMEOUT 120)
+endif()
