@@ -236,13 +236,13 @@ namespace musculus::anatomy
     prm.enter_subsection("Anatomy");
     prm.declare_entry(
       "Mesh file",
-      "template",
+      "tibialis_anterior.msh",
       dealii::Patterns::Anything(),
       "Muscle mesh: a CMISS X.ipnode (X.ipelem is read beside it) or a Gmsh .msh file with "
       "27-node hexahedra (its physical groups give fibres, compartments and force path, see "
       "doc/anatomy.md); 'template' (or empty): the built-in tibialis anterior template. "
-      "The shipped Visible Human TA is 'tibialis_anterior.msh' (data/; not yet the default: "
-      "doc/mechanics.md). A relative path "
+      "The default, 'tibialis_anterior.msh', is the shipped Visible Human TA (data/, with its "
+      "anatomy in its physical groups; data/README.md). A relative path "
       "resolves against the current working directory, then against the project's data/ "
       "directory. SPEC.md section 1.");
     prm.declare_entry(

@@ -58,8 +58,8 @@ namespace musculus::anatomy
   struct AnatomyParameters
   {
     /// Mesh file (.ipnode/.ipelem or .msh), or "template" (or empty) for the built-in template.
-    /// The entry's default is the template; default_mesh_file names the shipped Visible Human TA
-    /// (SPEC.md section 1), not yet the default (doc/mechanics.md: its baseline does not converge).
+    /// The parameter entry's default is default_mesh_file, the shipped Visible Human TA (SPEC.md
+    /// section 10); a default-constructed struct (library callers, tests) has the template.
     std::string mesh_file;
     /// The value of "Mesh file" that selects the shipped TA mesh (looked up in data/).
     static constexpr const char *default_mesh_file = "tibialis_anterior.msh";

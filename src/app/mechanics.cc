@@ -182,6 +182,9 @@ namespace musculus::app
           const double t = step * p.time_step_ms;
           const double a = alpha(t);
           solver.set_uniform_activation(mechanics::ActiveState{a, 0, 0, 0});
+          // The first solve is the static start; the steps after it advance time (the
+          // force-velocity relation sees their rate).
+          solver.set_time_step(step == 0 ? 0.0 : p.time_step_ms * 1e-3);
           solver.solve(); // a SolverError leaves force.csv and the .pvd with every completed step
           const auto f = solver.attachment_forces();
           if (root)

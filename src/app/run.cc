@@ -1,7 +1,7 @@
 /**
  * `musculus run`: the coupled multi-scale simulation of SPEC.md section 10 (the program's main
  * job), with the outputs of section 11. With no parameter file it runs the published baseline: the
- * built-in TA template, 30 MUs, d = 2 mm, the step drive, 500 ms.
+ * shipped Visible Human TA, 30 MUs, d = 2 mm, the step drive, 500 ms.
  */
 #include "app/commands.h"
 #include "coupling/coupled_simulation.h"
@@ -144,7 +144,8 @@ namespace musculus::app
       "homogenization, "
       "mechanics; force.csv, firings.csv, ParaView series, summary.json, run.png. Without a "
       "parameter file: "
-      "the published baseline (TA template, 30 MUs, d = 2 mm, step drive, 500 ms).");
+      "the published baseline (the Visible Human TA held by its tendon, 30 MUs, d = 2 mm, step "
+      "drive, 500 ms).");
     auto options = std::make_shared<RunCommandOptions>();
     options->parameters.add_to(*command);
     command->add_option("--mesh",

@@ -104,7 +104,7 @@ namespace musculus::coupling
       out.commit();
     }
 
-    constexpr const char *checkpoint_magic = "musculus-coupled-checkpoint-1";
+    constexpr const char *checkpoint_magic = "musculus-coupled-checkpoint-2";
 
     template <typename T>
     void put(std::ostream &out, const T &x)
@@ -501,9 +501,9 @@ namespace musculus::coupling
       }
   }
 
-  void CoupledSimulation::update_mechanics()
+  void CoupledSimulation::set_mechanics_activation()
   {
-    auto start = Clock::now();
+    const auto start = Clock::now();
     std::vector<double> a, s;
     homogenized_activation(a, s);
     std::vector<mechanics::ActiveState> states(a.size());
@@ -513,9 +513,14 @@ namespace musculus::coupling
         states[g].A_2        = a[g];
         states[g].fibre_type = 0;
       }
-    timers->loop["homogenization_s"] += seconds_since(start);
-    start = Clock::now();
     solver->set_activation(states);
+    timers->loop["homogenization_s"] += seconds_since(start);
+  }
+
+  void CoupledSimulation::update_mechanics()
+  {
+    set_mechanics_activation();
+    const auto start = Clock::now();
     solver->solve();
     n_newton += solver->n_newton_iterations();
     force = solver->attachment_forces();
@@ -606,6 +611,13 @@ namespace musculus::coupling
     put(out, static_cast<std::uint64_t>(group.n_fibres()));
     put_vector(out, source->save_state());
     group.save(out);
+    const mechanics::SolverState mechanics_state = solver->save_state();
+    put_vector(out, mechanics_state.converged);
+    put_vector(out, mechanics_state.previous);
+    put_vector(out, mechanics_state.lambda_start);
+    put(out, mechanics_state.time_step);
+    put(out, static_cast<std::uint64_t>(mechanics_state.solved));
+    put(out, static_cast<std::uint64_t>(mechanics_state.have_increment));
     put_string(out, checkpoint_magic);
     file.commit();
   }
@@ -652,6 +664,14 @@ namespace musculus::coupling
                        ": resume with the parameters of the stopped run");
     source->restore_state(get_vector(in));
     group.load(in);
+    saved_mechanics.converged    = get_vector(in);
+    saved_mechanics.previous     = get_vector(in);
+    saved_mechanics.lambda_start = get_vector(in);
+    get(in, saved_mechanics.time_step);
+    get(in, n);
+    saved_mechanics.solved = n != 0;
+    get(in, n);
+    saved_mechanics.have_increment = n != 0;
     if (!in || get_string(in) != checkpoint_magic)
       throw InputError("--resume: '" + filename + "' is truncated or damaged");
     if (std::abs(t - step * dt) > 1e-9 * std::max(1.0, t))
@@ -768,10 +788,12 @@ namespace musculus::coupling
         truncate_rows(dir + "/firings.csv", n_firing_rows);
         open_append(force_file, dir + "/force.csv");
         open_append(firings_file, dir + "/firings.csv");
-        // A quasi-static problem has no memory: re-solving at the checkpoint's activation restores
-        // the mechanics (to the solver tolerance); the warm start of the next steps then continues
-        // as before.
-        update_mechanics();
+        // The mechanics has memory (the force-velocity relation's stretch history, the warm
+        // start): the checkpoint's state is restored, not solved again.
+        set_mechanics_activation();
+        solver->restore_state(saved_mechanics);
+        saved_mechanics = {};
+        force           = solver->attachment_forces();
       }
     else
       {
@@ -786,7 +808,7 @@ namespace musculus::coupling
         open_append(force_file, dir + "/force.csv");
         open_append(firings_file, dir + "/firings.csv");
         // The resting state: the law gives a small active stress at rest (SPEC.md section 8).
-        update_mechanics();
+        update_mechanics(); // static: no rate at rest
         rest_force      = force[0].along_line;
         have_rest_force = true;
         write_force_row();
@@ -804,6 +826,8 @@ namespace musculus::coupling
         ? steps_per(p.output.checkpoint_interval, dt, "Checkpoint interval")
         : 0;
     const unsigned long n_steps = std::lround(t_end / dt);
+    // From here every solve advances one increment: the force-velocity relation sees its rate.
+    solver->set_time_step(dt * 1e-3);
 
     std::unique_ptr<io::Progress> progress;
     if (options.progress)

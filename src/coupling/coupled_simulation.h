@@ -122,6 +122,8 @@ namespace musculus::coupling
     /// Per cable node, the normalized A_2 and A_1 + A_2 mapped onto every fibre point.
     void fibre_point_fields(std::vector<double> &a, std::vector<double> &s) const;
     std::vector<double> fibre_point_potential() const;
+    /// The homogenized activation into the solver (no solve).
+    void set_mechanics_activation();
     void update_mechanics();
     void write_force_row();
     void write_paraview();
@@ -149,6 +151,7 @@ namespace musculus::coupling
     std::shared_ptr<const recruitment::Drive> drive;
 
     std::unique_ptr<mechanics::QuasiStaticSolver> solver;
+    mechanics::SolverState saved_mechanics; ///< read by read_checkpoint(), restored by run()
     std::unique_ptr<Homogenization> homogenization;
     /// For Gauss point g of the solver: its element and its index within the element's list.
     std::vector<std::pair<unsigned int, unsigned int>> gauss_slot;

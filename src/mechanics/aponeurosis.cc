@@ -46,7 +46,8 @@ namespace musculus::mechanics
     MembraneStress out;
     out.fibre_strain = E_mm;
     const double t   = c.thickness;
-    out.S            = t * (c.sheet_modulus * PEP + c.tendon_modulus * E_mm * M);
+    const bool taut  = E_mm > 0.0; // tension only: slack collagen carries no load
+    out.S            = t * (c.sheet_modulus * PEP + (taut ? c.tendon_modulus * E_mm : 0.0) * M);
     // d(PEP)/dE = P (.) P, the symmetrized product (P (.) P)_ijkl = (P_ik P_jl + P_il P_jk) / 2;
     // dS/dC = dS/dE / 2.
     SymmetricTensor<4, 3> PP;
@@ -55,7 +56,9 @@ namespace musculus::mechanics
         for (unsigned int k = 0; k < 3; ++k)
           for (unsigned int l = k; l < 3; ++l)
             PP[i][j][k][l] = 0.5 * (P[i][k] * P[j][l] + P[i][l] * P[j][k]);
-    out.dS_dC = 0.5 * t * (c.sheet_modulus * PP + c.tendon_modulus * outer_product(M, M));
+    out.dS_dC = 0.5 * t * c.sheet_modulus * PP;
+    if (taut)
+      out.dS_dC += 0.5 * t * c.tendon_modulus * outer_product(M, M);
     return out;
   }
 } // namespace musculus::mechanics

@@ -32,7 +32,7 @@ namespace musculus::mechanics
     dealii::SymmetricTensor<2, 3> S;
     /// dS/dC (so dS = dS_dC : dC with dC = 2 dE), times the thickness.
     dealii::SymmetricTensor<4, 3> dS_dC;
-    /// Collagen strain E_mm = m0 . E m0 (1).
+    /// Collagen strain E_mm = m0 . E m0 (1); the collagen is slack where it is negative.
     double fibre_strain = 0.0;
   };
 
@@ -41,11 +41,12 @@ namespace musculus::mechanics
    * Venant-Kirchhoff sheet in the reference tangent plane of the aponeurosis (unit normal N), with
    * collagen along the unit tangent m0. With the Green strain E = (C - I)/2, the in-plane projector
    * P = I - N (x) N and M = m0 (x) m0, the strain energy per reference area is
-   * \f[ W = t \Big[ \frac{Y_s}{2} (P E P) : (P E P) + \frac{Y_t}{2} (M : E)^2 \Big] \f]
-   * (no in-plane Poisson coupling), so S = t [ Y_s P E P + Y_t (M:E) M ] and
-   * dS/dC = t/2 [ Y_s P (.) P + Y_t M (x) M ]. Along the collagen the sheet's modulus is Y_t + Y_s.
-   * The strain is Green's, so the law is frame-indifferent for large rotations; it knows nothing of
-   * DoFs.
+   * \f[ W = t \Big[ \frac{Y_s}{2} (P E P) : (P E P) + \frac{Y_t}{2} \langle M : E \rangle_+^2
+   * \Big] \f] (no in-plane Poisson coupling; <x>_+ = max(x, 0): the collagen carries tension only,
+   * as crimped collagen fibres do, and a sheet stiff in compression with no bending stiffness
+   * buckles), so S = t [ Y_s P E P + Y_t <M:E>_+ M ] and dS/dC = t/2 [ Y_s P (.) P + Y_t H(M:E) M
+   * (x) M ]. Along a stretched collagen the sheet's modulus is Y_t + Y_s. The strain is Green's, so
+   * the law is frame-indifferent for large rotations; it knows nothing of DoFs.
    */
   class AponeurosisMaterial
   {

@@ -38,6 +38,28 @@ namespace musculus::mechanics
     return passive_scale * (e - 1.0);
   }
 
+  double ForceVelocity::value(const double v, double *derivative) const
+  {
+    double f = 0.0, df = 0.0;
+    if (v <= -1.0)
+      f = df = 0.0; // faster than the maximal shortening velocity: no force
+    else if (v <= 0.0)
+      {
+        const double d = 1.0 - v / curvature;
+        f              = (1.0 + v) / d;
+        df             = (1.0 + 1.0 / curvature) / (d * d);
+      }
+    else
+      {
+        const double c = (f_ecc - 1.0) / (1.0 + 1.0 / curvature);
+        f              = (f_ecc * v + c) / (v + c);
+        df             = c * (f_ecc - 1.0) / ((v + c) * (v + c));
+      }
+    if (derivative)
+      *derivative = df;
+    return f;
+  }
+
   MaterialConstants MaterialConstants::from(const MechanicsParameters &p)
   {
     // SPEC.md quotes c1, c2 in kPa; musculus computes in MPa = N/mm^2.
@@ -55,6 +77,10 @@ namespace musculus::mechanics
     c.force_length.x_max         = p.f_active_max_x;
     c.force_length.passive_scale = p.f_passive_scale;
     c.force_length.passive_rate  = p.f_passive_rate;
+    c.force_velocity.enabled     = p.force_velocity == "hill";
+    c.force_velocity.v_max       = p.max_shortening_velocity;
+    c.force_velocity.curvature   = p.force_velocity_curvature;
+    c.force_velocity.f_ecc       = p.eccentric_force_limit;
     c.multiscale                 = p.activation_model == "multiscale";
     c.c_trop                     = p.c_trop_uM;
     c.A2_max                     = p.A2_max_uM;
@@ -82,6 +108,11 @@ namespace musculus::mechanics
     positive(sigma_ten, "Sigma ten ff", "MPa");
     positive(force_length.lambda_opt, "Optimal stretch", "");
     positive(c_trop, "Troponin concentration", "uM");
+    positive(force_velocity.v_max, "Maximum shortening velocity", "1/s");
+    positive(force_velocity.curvature, "Force-velocity curvature", "");
+    if (!(force_velocity.f_ecc > 1.0) || !std::isfinite(force_velocity.f_ecc))
+      throw InputError("Mechanics/Eccentric force limit = " + std::to_string(force_velocity.f_ecc) +
+                       ": expected a value > 1 (lengthening raises the active force)");
     if (!(force_length.x_min < force_length.x_max))
       throw InputError("Mechanics/Active force-length range: expected xmin < xmax");
     for (std::size_t i = 0; i < A2_max.size(); ++i)
@@ -124,7 +155,8 @@ namespace musculus::mechanics
   StressState MuscleMaterial::evaluate(const dealii::SymmetricTensor<2, 3> &C,
                                        const dealii::Tensor<1, 3> &a0,
                                        const double p,
-                                       const ActiveState &active) const
+                                       const ActiveState &active,
+                                       const StretchHistory &history) const
   {
     using namespace dealii;
     StressState out;
@@ -159,16 +191,26 @@ namespace musculus::mechanics
     const double lambda = std::sqrt(I4);
     out.lambda          = lambda;
     double df_pass, df_act;
-    const double f_pass      = c.force_length.passive(lambda, &df_pass);
-    const double f_act       = c.force_length.active(lambda, &df_act);
-    const double T_act       = active_stress(active);
+    const double f_pass = c.force_length.passive(lambda, &df_pass);
+    const double f_act  = c.force_length.active(lambda, &df_act);
+    const double T_act  = active_stress(active);
+    // Force-velocity: f_V(v), v = (lambda - lambda_n) / (dt lambda_opt v_max) (backward Euler
+    // rate).
+    double f_vel = 1.0, df_vel = 0.0;
+    if (c.force_velocity.enabled && history.time_step > 0.0)
+      {
+        const double rate_scale =
+          1.0 / (history.time_step * c.force_length.lambda_opt * c.force_velocity.v_max);
+        f_vel = c.force_velocity.value((lambda - history.lambda_previous) * rate_scale, &df_vel);
+        df_vel *= rate_scale;
+      }
     out.passive_fibre_stress = c.sigma_pass * f_pass;
-    out.active_fibre_stress  = T_act * f_act;
+    out.active_fibre_stress  = T_act * f_act * f_vel;
 
-    const double f                = c.sigma_pass * f_pass + T_act * f_act;
-    const double df               = c.sigma_pass * df_pass + T_act * df_act;
-    const double g                = f / I4;
-    const double dg               = df / (2.0 * lambda * I4) - f / (I4 * I4);
+    const double f  = c.sigma_pass * f_pass + T_act * f_act * f_vel;
+    const double df = c.sigma_pass * df_pass + T_act * (df_act * f_vel + f_act * df_vel);
+    const double g  = f / I4;
+    const double dg = df / (2.0 * lambda * I4) - f / (I4 * I4);
     const SymmetricTensor<2, 3> A = symmetrize(outer_product(a0, a0));
     out.S += g * A;
     out.dS_dC += dg * outer_product(A, A);

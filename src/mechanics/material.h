@@ -29,6 +29,37 @@ namespace musculus::mechanics
   };
 
   /**
+   * The force-velocity relation of the active fibre stress (Hill 1938), a multiplier f_V(v) of
+   * S_active with v = (d lambda / dt) / (lambda_opt v_max), the fibre's stretch rate in maximal
+   * shortening velocities (v < 0 shortening):
+   *  - shortening, Hill's hyperbola: f_V = (1 + v) / (1 - v / k) for -1 <= v <= 0, 0 below -1;
+   *  - lengthening: f_V = (f_ecc v + c) / (v + c), rising to f_ecc, with c = (f_ecc - 1) / (1 +
+   *    1/k) so that the slope at v = 0 is that of the hyperbola (f_V is C^1).
+   * Not part of SPEC.md (doc/mechanics.md, "Force-velocity"): it is what keeps active fibres on
+   * the descending limb of f_active from stretching without resistance.
+   */
+  struct ForceVelocity
+  {
+    bool enabled     = false;
+    double v_max     = 10.0; ///< maximal shortening velocity, optimal lengths per second
+    double curvature = 0.25; ///< Hill's a / F_0 (k)
+    double f_ecc     = 1.8;  ///< limit of f_V in fast lengthening
+
+    /// f_V(v) and its derivative d f_V / d v.
+    double value(double v, double *derivative = nullptr) const;
+  };
+
+  /**
+   * The fibre stretch at the end of the previous increment and the increment's length, the
+   * history the force-velocity relation needs at a point. time_step = 0: quasi-static, f_V = 1.
+   */
+  struct StretchHistory
+  {
+    double lambda_previous = 1.0;
+    double time_step       = 0.0; ///< s
+  };
+
+  /**
    * Every constant of the muscle material law in musculus units (stresses in MPa, concentrations in
    * uM). SPEC.md quotes c1, c2 in kPa: from() converts them, the only place where that happens.
    */
@@ -39,6 +70,7 @@ namespace musculus::mechanics
     double sigma_pass = 0.03;      ///< sigma_pass^ff, MPa
     double sigma_ten  = 0.03;      ///< sigma_ten^ff, MPa
     ForceLength force_length;
+    ForceVelocity force_velocity;
     bool multiscale = false;     ///< active term from A_1, A_2 (SPEC.md section 8) instead of alpha
     double c_trop   = 140.0;     ///< uM
     std::vector<double> A2_max;  ///< per fibre type, uM
@@ -75,7 +107,7 @@ namespace musculus::mechanics
     double J                    = 1.0;   ///< sqrt(I3) = det F
     double lambda               = 1.0;   ///< fibre stretch sqrt(I4) (1 without fibres)
     double passive_fibre_stress = 0.0;   ///< sigma_pass^ff f_passive(lambda) (MPa)
-    double active_fibre_stress  = 0.0;   ///< T f_active(lambda), T from active_stress() (MPa)
+    double active_fibre_stress  = 0.0;   ///< T f_active(lambda) f_V, T from active_stress() (MPa)
   };
 
   /**
@@ -87,7 +119,9 @@ namespace musculus::mechanics
    * \frac{\sigma_{pass}^{ff}}{I_4}
    *     + \frac{A_2}{A_2^{max}} \frac{\sigma_{ten}^{ff}}{I_4}\Big] f_{active}(\lambda) a_0 \otimes
    * a_0 \f] (multi-scale, SPEC.md section 8; optionally (A_2 - A_2^rest)/(A_2^max - A_2^rest) for
-   * A_2/A_2^max). Knows nothing of DoFs: C, a0, p and the active state in, S and dS/dC out.
+   * A_2/A_2^max), multiplied by f_V of ForceVelocity when that is enabled and a time step is
+   * given. Knows nothing of DoFs: C, a0, p, the active state and the stretch history in, S and
+   * dS/dC out.
    */
   class MuscleMaterial
   {
@@ -97,12 +131,14 @@ namespace musculus::mechanics
 
     /**
      * S and its tangent at right Cauchy-Green tensor @p C, unit reference fibre direction @p a0
-     * (the zero vector for passive tissue: matrix law only), pressure @p p (MPa).
+     * (the zero vector for passive tissue: matrix law only), pressure @p p (MPa); @p history gives
+     * the stretch rate of the force-velocity relation (the default: none, f_V = 1).
      */
     StressState evaluate(const dealii::SymmetricTensor<2, 3> &C,
                          const dealii::Tensor<1, 3> &a0,
                          double p,
-                         const ActiveState &active) const;
+                         const ActiveState &active,
+                         const StretchHistory &history = {}) const;
 
     /**
      * The stress T (MPa) with S_active = T f_active(lambda) / I4 a0 (x) a0: alpha sigma_ten^ff, or

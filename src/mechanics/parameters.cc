@@ -34,14 +34,12 @@ namespace musculus::mechanics
       "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
     prm.declare_entry(
       "Sigma ten ff",
-      "0.03",
+      "0.25",
       Patterns::Double(),
-      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0), as the seed prints it. The "
-      "specific tension of human muscle is about 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & "
-      "Minetti 1992, Eur J Appl Physiol 65:438); at that value the isometric TA loses stability on "
-      "the descending limb of f_active near 35 % activation (doc/mechanics.md). SPEC.md sections "
-      "7, "
-      "8.");
+      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0): the specific tension of "
+      "human muscle, 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & Minetti 1992, Eur J Appl "
+      "Physiol 65:438). The seed prints 0.03 MPa (scenarios/published-parameters.prm). SPEC.md "
+      "sections 7, 8.");
     prm.declare_entry(
       "Optimal stretch",
       "1",
@@ -103,6 +101,31 @@ namespace musculus::mechanics
                       "active term. SPEC.md section 8.");
 
     prm.declare_entry(
+      "Force-velocity",
+      "hill",
+      Patterns::Selection("hill|none"),
+      "The active stress times f_V of the fibre's stretch rate (doc/mechanics.md): hill = Hill's "
+      "hyperbola in shortening (Hill 1938), rising to Eccentric force limit in lengthening, the "
+      "rate from the previous mechanics increment (coupled runs and time series); none = no rate "
+      "dependence (SPEC.md section 7 as written). Static solves never see a rate.");
+    prm.declare_entry("Maximum shortening velocity",
+                      "10",
+                      Patterns::Double(),
+                      "v_max of the force-velocity relation (optimal fibre lengths per second, "
+                      "> 0): 10 /s, the value of musculoskeletal models of human muscle (Zajac "
+                      "1989, Crit Rev Biomed Eng 17:359).");
+    prm.declare_entry("Force-velocity curvature",
+                      "0.25",
+                      Patterns::Double(),
+                      "Hill's a / F_0 of the shortening branch (> 0; 0.25, Hill 1938, Proc R Soc "
+                      "Lond B 126:136).");
+    prm.declare_entry("Eccentric force limit",
+                      "1.8",
+                      Patterns::Double(),
+                      "The limit of f_V in fast lengthening (> 1; 1.8, Katz 1939, J Physiol "
+                      "96:45, as in Zajac 1989).");
+
+    prm.declare_entry(
       "Global refinements",
       "0",
       Patterns::Integer(0, 6),
@@ -135,11 +158,10 @@ namespace musculus::mechanics
                       "7.");
     prm.declare_entry(
       "Force transmission",
-      "end faces",
+      "tendon",
       Patterns::Selection("tendon|rigid insertion|end faces"),
-      "How force gets from the fibres to the bones (SPEC.md section 7; doc/mechanics.md says why "
-      "the "
-      "default is still end faces): tendon = the origins held, "
+      "How force gets from the fibres to the bones (SPEC.md section 7, doc/mechanics.md): tendon "
+      "(the default) = the origins held, "
       "the aponeurosis and tendon an elastic membrane on the aponeurosis faces, the insertion (the "
       "tendon's end) held; the tendon force is the reaction at the insertion. rigid insertion = "
       "the "
@@ -224,6 +246,10 @@ namespace musculus::mechanics
     f_active_max_x             = range[1];
     f_passive_scale            = prm.get_double("Passive force-length scale");
     f_passive_rate             = prm.get_double("Passive force-length rate");
+    force_velocity             = prm.get("Force-velocity");
+    max_shortening_velocity    = prm.get_double("Maximum shortening velocity");
+    force_velocity_curvature   = prm.get_double("Force-velocity curvature");
+    eccentric_force_limit      = prm.get_double("Eccentric force limit");
     activation_model           = prm.get("Activation model");
     alpha                      = prm.get_double("Activation");
     activation_table           = prm.get("Activation table");

@@ -19,13 +19,17 @@ namespace musculus::mechanics
     double c1_kPa         = 6.352e-10; ///< Mooney-Rivlin c1 (kPa)
     double c2_kPa         = 3.627;     ///< Mooney-Rivlin c2 (kPa)
     double sigma_pass_MPa = 0.03;      ///< sigma_pass^ff (MPa)
-    double sigma_ten_MPa  = 0.03;      ///< sigma_ten^ff (MPa), as printed (doc/mechanics.md)
-    double lambda_opt     = 1.0;       ///< optimal fibre stretch
+    double sigma_ten_MPa  = 0.25; ///< sigma_ten^ff (MPa), Narici et al. 1992 (doc/mechanics.md)
+    double lambda_opt     = 1.0;  ///< optimal fibre stretch
     std::vector<double> f_active_coefficients{-6.25, 12.5, -5.25}; ///< a2, a1, a0 of f_active(x)
-    double f_active_min_x  = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
-    double f_active_max_x  = 1.4;  ///< f_active = 0 above this x
-    double f_passive_scale = 0.05; ///< f_passive = scale (exp(rate (lambda-1)) - 1)
-    double f_passive_rate  = 6.6;
+    double f_active_min_x           = 0.6;  ///< f_active = 0 below this x = lambda/lambda_opt
+    double f_active_max_x           = 1.4;  ///< f_active = 0 above this x
+    double f_passive_scale          = 0.05; ///< f_passive = scale (exp(rate (lambda-1)) - 1)
+    double f_passive_rate           = 6.6;
+    std::string force_velocity      = "hill"; ///< "hill" or "none" (doc/mechanics.md)
+    double max_shortening_velocity  = 10.0;   ///< v_max, optimal lengths per second
+    double force_velocity_curvature = 0.25;   ///< Hill's a / F_0
+    double eccentric_force_limit    = 1.8;    ///< f_V in fast lengthening
 
     // Activation (SPEC.md sections 7, 8)
     std::string activation_model =
@@ -47,11 +51,11 @@ namespace musculus::mechanics
     // Boundary conditions and force transmission (SPEC.md section 7)
     double prescribed_displacement_mm =
       0.0; ///< of the insertion (or second end face), > 0 lengthens
-    std::string force_transmission  = "end faces"; ///< "tendon", "rigid insertion" or "end faces"
-    double aponeurosis_thickness_mm = 1.0;         ///< sheet thickness of aponeurosis and tendon
-    double tendon_modulus_MPa       = 1200.0;      ///< along the collagen (Maganaris & Paul 1999)
-    double sheet_modulus_MPa        = 12.0;        ///< isotropic in-plane modulus of the sheet
-    std::vector<double> line_of_action;            ///< tendon's line of action; empty: computed
+    std::string force_transmission  = "tendon"; ///< "tendon", "rigid insertion" or "end faces"
+    double aponeurosis_thickness_mm = 1.0;      ///< sheet thickness of aponeurosis and tendon
+    double tendon_modulus_MPa       = 1200.0;   ///< along the collagen (Maganaris & Paul 1999)
+    double sheet_modulus_MPa        = 12.0;     ///< isotropic in-plane modulus of the sheet
+    std::vector<double> line_of_action;         ///< tendon's line of action; empty: computed
 
     // Mesh: "anatomy" (the Anatomy subsection: a read mesh or the TA template) or "block"
     // (generated)

@@ -252,6 +252,11 @@ namespace musculus::mechanics
     std::vector<GaussPoint> points;
     std::vector<Tensor<1, 3>> a0;
     std::vector<ActiveState> active_target, active_converged, active_now;
+    /// The force-velocity relation's history (MaterialConstants::force_velocity): the length of
+    /// the increment of the next solve() (s; 0: quasi-static) and the fibre stretch at every Gauss
+    /// point at the start of the last solve().
+    double time_step = 0.0;
+    std::vector<double> lambda_start;
 
     /// Locally owned displacement DoFs of each support, per component (reactions).
     std::array<std::array<IndexSet, 3>, 2> attachment_dofs;
@@ -529,6 +534,42 @@ namespace musculus::mechanics
       membrane.assign(cells.size(), {});
       active_target.assign(points.size(), ActiveState());
       active_converged = active_now = active_target;
+      lambda_start.assign(points.size(), 1.0);
+    }
+
+    /// The stretch history of Gauss point @p point for the material law.
+    StretchHistory stretch_history(const std::size_t point) const
+    {
+      return time_step > 0.0 ? StretchHistory{lambda_start[point], time_step} : StretchHistory{};
+    }
+
+    /// Fibre stretch sqrt(a0 . C a0) at every owned Gauss point for the current solution (1 in
+    /// passive tissue).
+    std::vector<double> fibre_stretches() const
+    {
+      std::vector<double> lambda(points.size(), 1.0);
+      std::vector<double> local(fe.n_dofs_per_cell());
+      const unsigned int n_q = quadrature.size();
+      std::size_t point      = 0;
+      for (std::size_t c = 0; c < cells.size(); ++c)
+        {
+          const CellGeometry &cell = geometry[c];
+          solution.extract_subvector_to(cell.dofs.begin(), cell.dofs.end(), local.begin());
+          for (unsigned int q = 0; q < n_q; ++q, ++point)
+            {
+              if (a0[point].norm_square() == 0.0)
+                continue;
+              Tensor<2, 3> F = unit_symmetric_tensor<3>();
+              for (unsigned int a = 0; a < n_u_nodes; ++a)
+                {
+                  const Tensor<1, 3> grad = unit_gradients[q][a] * cell.inverse_jacobian[q];
+                  for (unsigned int i = 0; i < 3; ++i)
+                    F[i] += local[u_dof[a][i]] * grad;
+                }
+              lambda[point] = (F * a0[point]).norm();
+            }
+        }
+      return lambda;
     }
 
     void init_attachments()
@@ -938,9 +979,12 @@ namespace musculus::mechanics
                 p += local[p_dof[b]] * unit_values[q][b];
               // sqrt(det C) cannot see an inverted element: reject it here (the line search backs
               // off).
-              inverted = inverted || !(determinant(F) > 0.0);
-              const auto st =
-                material.evaluate(symmetrize(transpose(F) * F), a0[point], p, active_now[point]);
+              inverted       = inverted || !(determinant(F) > 0.0);
+              const auto st  = material.evaluate(symmetrize(transpose(F) * F),
+                                                a0[point],
+                                                p,
+                                                active_now[point],
+                                                stretch_history(point));
               const double w = cell.JxW[q];
               add_displacement_terms(F, st.S, st.dS_dC, w);
               for (unsigned int b = 0; b < n_p_nodes; ++b)
@@ -1177,6 +1221,11 @@ namespace musculus::mechanics
       PETScWrappers::MPI::Vector start(owned, comm);
       start                        = converged;
       const bool start_is_solution = solved;
+      if (time_step > 0.0)
+        {
+          solution     = converged;
+          lambda_start = fibre_stretches();
+        }
       // Ramp from the last converged state to the target in steps, halving a failing step and
       // doubling the step after an easy one. Steps never fall below 2^-max_step_halvings of the
       // whole change, which bounds the work of a solve that cannot succeed.
@@ -1281,9 +1330,63 @@ namespace musculus::mechanics
     impl->active_target.assign(impl->points.size(), state);
   }
 
+  void QuasiStaticSolver::set_time_step(const double seconds)
+  {
+    AssertThrow(seconds >= 0.0 && std::isfinite(seconds),
+                ExcMessage("set_time_step: expected a time step >= 0 s"));
+    impl->time_step = seconds;
+  }
+
   void QuasiStaticSolver::solve()
   {
     impl->solve();
+  }
+
+  SolverState QuasiStaticSolver::save_state() const
+  {
+    const auto &m = *impl;
+    AssertThrow(Utilities::MPI::n_mpi_processes(m.comm) == 1,
+                ExcMessage("save_state: one process only (the coupled run's checkpoint)"));
+    SolverState state;
+    for (types::global_dof_index i = 0; i < m.converged.size(); ++i)
+      {
+        state.converged.push_back(m.converged[i]);
+        state.previous.push_back(m.previous[i]);
+      }
+    state.lambda_start   = m.lambda_start;
+    state.time_step      = m.time_step;
+    state.solved         = m.solved;
+    state.have_increment = m.have_increment;
+    return state;
+  }
+
+  void QuasiStaticSolver::restore_state(const SolverState &state)
+  {
+    auto &m = *impl;
+    AssertThrow(Utilities::MPI::n_mpi_processes(m.comm) == 1,
+                ExcMessage("restore_state: one process only (the coupled run's checkpoint)"));
+    if (state.converged.size() != m.converged.size() ||
+        state.previous.size() != m.previous.size() ||
+        state.lambda_start.size() != m.lambda_start.size())
+      throw InputError("the saved mechanics state has " + std::to_string(state.converged.size()) +
+                       " unknowns and " + std::to_string(state.lambda_start.size()) +
+                       " Gauss points, this mesh " + std::to_string(m.converged.size()) + " and " +
+                       std::to_string(m.lambda_start.size()) +
+                       ": restore it on the mesh it was saved from");
+    for (std::size_t i = 0; i < state.converged.size(); ++i)
+      {
+        m.converged[i] = state.converged[i];
+        m.previous[i]  = state.previous[i];
+      }
+    m.converged.compress(VectorOperation::insert);
+    m.previous.compress(VectorOperation::insert);
+    m.lambda_start     = state.lambda_start;
+    m.time_step        = state.time_step;
+    m.solved           = state.solved;
+    m.have_increment   = state.have_increment;
+    m.active_converged = m.active_now = m.active_target;
+    m.solution                        = m.converged;
+    m.assemble(false); // reactions and residuals of the restored state
   }
 
   const std::vector<double> &QuasiStaticSolver::residual_history() const
@@ -1379,7 +1482,8 @@ namespace musculus::mechanics
                                          m.material.evaluate(symmetrize(transpose(F) * F),
                                                              m.a0[point],
                                                              p[q],
-                                                             m.active_now[point])});
+                                                             m.active_now[point],
+                                                             m.stretch_history(point))});
           }
       }
     return values;

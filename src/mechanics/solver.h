@@ -127,6 +127,18 @@ namespace musculus::mechanics
   }
 
   /**
+   * What a solver needs to continue exactly where it was (QuasiStaticSolver::save_state()): the
+   * converged unknowns, those of the solve before (the warm start's extrapolation) and the fibre
+   * stretches at the start of the last solve (the force-velocity relation's history).
+   */
+  struct SolverState
+  {
+    std::vector<double> converged, previous, lambda_start;
+    double time_step = 0.0; ///< s, QuasiStaticSolver::set_time_step()
+    bool solved = false, have_increment = false;
+  };
+
+  /**
    * Quasi-static incompressible finite elasticity of the muscle (SPEC.md section 7): total
    * Lagrangian, Taylor-Hood Q2-Q1 (displacement u, continuous pressure p) on the muscle mesh with
    * its exact tri-quadratic geometry (a degree-2 MappingQCache evaluated from the elements' 27
@@ -200,6 +212,19 @@ namespace musculus::mechanics
      * but the result is then converged to about the tolerance instead of far beyond it.
      */
     void solve();
+
+    /**
+     * The length (s) of the increment the next solves advance: with > 0 and an enabled
+     * MaterialConstants::force_velocity, the active stress is multiplied by f_V of the fibre's
+     * stretch rate (lambda - lambda_n) / dt, lambda_n the stretch at the start of the solve
+     * (backward Euler). 0 (the default): quasi-static, no rate.
+     */
+    void set_time_step(double seconds);
+
+    /// The state at the last converged solve (one process only), and its restoration with the
+    /// activation of the last set_activation() (no solve; reactions are those of the state).
+    SolverState save_state() const;
+    void restore_state(const SolverState &state);
 
     /// Scaled residual norms of the accepted iterates of the last solve() (all its load steps).
     const std::vector<double> &residual_history() const;

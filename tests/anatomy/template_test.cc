@@ -131,9 +131,8 @@ TEST(Template, OnRequest)
 // groups.
 TEST(DefaultMesh, ShippedTibialisAnteriorIsFoundByName)
 {
-  EXPECT_TRUE(AnatomyParameters::is_template(musculus::testing::anatomy_parameters("").mesh_file));
-  const AnatomyParameters parameters = musculus::testing::anatomy_parameters(
-    "", {std::string("Anatomy/Mesh file=") + AnatomyParameters::default_mesh_file});
+  const AnatomyParameters parameters = musculus::testing::anatomy_parameters("");
+  EXPECT_FALSE(AnatomyParameters::is_template(parameters.mesh_file));
   EXPECT_EQ(parameters.mesh_file, "tibialis_anterior.msh");
   const MuscleMesh m = build_muscle_mesh(parameters);
   EXPECT_NE(m.source.find("data/tibialis_anterior.msh"), std::string::npos) << m.source;

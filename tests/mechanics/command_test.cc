@@ -25,7 +25,7 @@ namespace
 
 // If this fails, the command's outputs (force.csv columns, the ParaView series) or its force are
 // wrong: an isometric straight block at full activation pulls with sigma_ten f_active(1) area =
-// 0.03 * 100 N.
+// 0.25 * 100 N (the default sigma_ten^ff).
 TEST(MechanicsCommand, WritesForceAndParaViewSeries)
 {
   const std::string dir = output_dir("block");
@@ -42,10 +42,10 @@ TEST(MechanicsCommand, WritesForceAndParaViewSeries)
   ASSERT_EQ(table.rows.size(), 3u);
   for (const auto &row : table.rows)
     {
-      EXPECT_TRUE(approx(row[1], 3.0, 0, 1e-8));
-      EXPECT_TRUE(approx(row[table.column("force_2_N")], 3.0, 0, 1e-8));
+      EXPECT_TRUE(approx(row[1], 25.0, 0, 1e-8));
+      EXPECT_TRUE(approx(row[table.column("force_2_N")], 25.0, 0, 1e-8));
       // Isometric at rest the force is zero, so all of it is above rest.
-      EXPECT_TRUE(approx(row[2], 3.0, 0, 1e-8));
+      EXPECT_TRUE(approx(row[2], 25.0, 0, 1e-8));
     }
   EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics.pvd"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/mechanics_0002.pvtu"));

@@ -26,7 +26,11 @@ TEST(MechanicsConvergence, AttachmentForceConvergesUnderRefinement)
     {
       SolverSettings settings;
       settings.refinements = r;
-      QuasiStaticSolver solver(mesh, MaterialConstants::from(MechanicsParameters()), settings);
+      // The printed sigma_ten^ff = 0.03 MPa: a static solve has no force-velocity relation, and at
+      // the default 0.25 MPa the fixed ends' fibres reach the descending limb already at 0.3.
+      MaterialConstants constants = MaterialConstants::from(MechanicsParameters());
+      constants.sigma_ten         = 0.03;
+      QuasiStaticSolver solver(mesh, constants, settings);
       solver.set_uniform_activation(ActiveState{0.3, 0, 0, 0});
       solver.solve();
       const auto f = solver.attachment_forces();

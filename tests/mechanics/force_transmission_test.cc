@@ -7,6 +7,7 @@
 #include "mechanics/parameters.h"
 #include "mechanics/solver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 
@@ -28,7 +29,7 @@ namespace
     return c;
   }
 
-  /// W = t [Y_s/2 (PEP):(PEP) + Y_t/2 (M:E)^2] evaluated directly (the law's energy).
+  /// W = t [Y_s/2 (PEP):(PEP) + Y_t/2 <M:E>_+^2] evaluated directly (the law's energy).
   double energy(const AponeurosisConstants &c,
                 const SymmetricTensor<2, 3> &C,
                 const Tensor<1, 3> &N,
@@ -38,15 +39,16 @@ namespace
     const SymmetricTensor<2, 3> E = 0.5 * (C - I);
     Tensor<2, 3> P                = Tensor<2, 3>(I) - dealii::outer_product(N, N);
     const Tensor<2, 3> PEP        = P * Tensor<2, 3>(E) * P;
-    const double E_mm             = m0 * (E * m0);
+    const double E_mm             = std::max(0.0, m0 * (E * m0));
     return c.thickness * (0.5 * c.sheet_modulus * dealii::scalar_product(PEP, PEP) +
                           0.5 * c.tendon_modulus * E_mm * E_mm);
   }
 
-  SymmetricTensor<2, 3> some_C()
+  /// A general C; with @p stretch 1.07 the collagen of the tests below is taut, with 0.93 slack.
+  SymmetricTensor<2, 3> some_C(const double stretch = 1.07)
   {
     Tensor<2, 3> F;
-    F[0][0] = 1.07, F[0][1] = 0.12, F[0][2] = -0.05;
+    F[0][0] = stretch, F[0][1] = 0.12, F[0][2] = -0.05;
     F[1][0] = -0.03, F[1][1] = 0.94, F[1][2] = 0.08;
     F[2][0] = 0.02, F[2][1] = -0.06, F[2][2] = 1.01;
     return dealii::symmetrize(dealii::transpose(F) * F);
@@ -69,9 +71,10 @@ namespace
 
 /*
  * The membrane stress is the derivative of its strain energy, S = dW/dE = 2 dW/dC, and the tangent
- * the derivative of S, both checked by central differences at a general C; and the uniaxial value
- * along the collagen, S_mm = t (Y_s + Y_t) E_mm. If this fails, the aponeurosis law or its tangent
- * (and so Newton's convergence) is wrong.
+ * the derivative of S, both checked by central differences at a general C with the collagen taut
+ * and with it slack; and the uniaxial value along the collagen, S_mm = t (Y_s + Y_t) E_mm in
+ * tension, t Y_s E_mm in compression (the collagen carries tension only). If this fails, the
+ * aponeurosis law or its tangent (and so Newton's convergence) is wrong.
  */
 TEST(AponeurosisMaterial, StressAndTangentAreDerivativesOfTheEnergy)
 {
@@ -82,30 +85,35 @@ TEST(AponeurosisMaterial, StressAndTangentAreDerivativesOfTheEnergy)
   Tensor<1, 3> m0({1.0, 0.1, 0.3});
   m0 -= (m0 * N) * N;
   m0 /= m0.norm();
-  const SymmetricTensor<2, 3> C = some_C();
-  const MembraneStress st       = law.evaluate(C, N, m0);
-  const double h                = 1e-6;
-  for (unsigned int i = 0; i < 3; ++i)
-    for (unsigned int j = i; j < 3; ++j)
-      {
-        // dC = h (e_i e_j + e_j e_i)/2 (both entries set by deal.II) changes W by S : dC / 2 =
-        // S_ij h / 2, so the central difference of W is S_ij h.
-        SymmetricTensor<2, 3> dC;
-        dC[i][j]           = (i == j ? 1.0 : 0.5) * h;
-        const double dW    = energy(c, C + dC, N, m0) - energy(c, C - dC, N, m0);
-        const double S_num = dW / h;
-        EXPECT_TRUE(approx(st.S[i][j], S_num, 1e-7, 1e-7)) << "S_" << i << j;
-        const auto plus  = law.evaluate(C + dC, N, m0).S;
-        const auto minus = law.evaluate(C - dC, N, m0).S;
-        for (unsigned int k = 0; k < 3; ++k)
-          for (unsigned int l = k; l < 3; ++l)
-            {
-              const double dS = (plus[k][l] - minus[k][l]) / (2.0 * h);
-              // dS_kl = sum over both (i,j) and (j,i) of dS_dC_klij dC_ij = dS_dC_klij h.
-              const double expected = st.dS_dC[k][l][i][j];
-              EXPECT_TRUE(approx(dS, expected, 1e-6, 1e-7)) << "dS" << k << l << "/dC" << i << j;
-            }
-      }
+  for (const double stretch : {1.07, 0.93})
+    {
+      const SymmetricTensor<2, 3> C = some_C(stretch);
+      const MembraneStress st       = law.evaluate(C, N, m0);
+      EXPECT_EQ(st.fibre_strain > 0.0, stretch > 1.0) << "the case is not the one intended";
+      const double h = 1e-6;
+      for (unsigned int i = 0; i < 3; ++i)
+        for (unsigned int j = i; j < 3; ++j)
+          {
+            // dC = h (e_i e_j + e_j e_i)/2 (both entries set by deal.II) changes W by S : dC / 2 =
+            // S_ij h / 2, so the central difference of W is S_ij h.
+            SymmetricTensor<2, 3> dC;
+            dC[i][j]           = (i == j ? 1.0 : 0.5) * h;
+            const double dW    = energy(c, C + dC, N, m0) - energy(c, C - dC, N, m0);
+            const double S_num = dW / h;
+            EXPECT_TRUE(approx(st.S[i][j], S_num, 1e-7, 1e-7)) << "S_" << i << j;
+            const auto plus  = law.evaluate(C + dC, N, m0).S;
+            const auto minus = law.evaluate(C - dC, N, m0).S;
+            for (unsigned int k = 0; k < 3; ++k)
+              for (unsigned int l = k; l < 3; ++l)
+                {
+                  const double dS = (plus[k][l] - minus[k][l]) / (2.0 * h);
+                  // dS_kl = sum over both (i,j) and (j,i) of dS_dC_klij dC_ij = dS_dC_klij h.
+                  const double expected = st.dS_dC[k][l][i][j];
+                  EXPECT_TRUE(approx(dS, expected, 1e-6, 1e-7))
+                    << "dS" << k << l << "/dC" << i << j << " at stretch " << stretch;
+                }
+          }
+    }
   // Pure stretch along the collagen: C = I + 2 E_mm m0 (x) m0.
   const double E_mm = 0.01;
   const SymmetricTensor<2, 3> C_m =
@@ -114,6 +122,10 @@ TEST(AponeurosisMaterial, StressAndTangentAreDerivativesOfTheEnergy)
   EXPECT_TRUE(approx(
     m0 * (st_m.S * m0), c.thickness * (c.sheet_modulus + c.tendon_modulus) * E_mm, 1e-12, 1e-12));
   EXPECT_TRUE(approx(st_m.fibre_strain, E_mm, 1e-15, 1e-12));
+  const SymmetricTensor<2, 3> C_c =
+    dealii::unit_symmetric_tensor<3>() - 2.0 * E_mm * dealii::symmetrize(outer_product(m0, m0));
+  EXPECT_TRUE(approx(
+    m0 * (law.evaluate(C_c, N, m0).S * m0), -c.thickness * c.sheet_modulus * E_mm, 1e-12, 1e-12));
   // Strain normal to the sheet gives no stress.
   SymmetricTensor<2, 3> C_n = dealii::unit_symmetric_tensor<3>();
   C_n += 0.2 * dealii::symmetrize(outer_product(N, N));

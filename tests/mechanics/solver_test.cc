@@ -16,9 +16,13 @@ using musculus::testing::approx;
 
 namespace
 {
+  /// The default law at the printed sigma_ten^ff = 0.03 MPa, the value these checks were stated
+  /// for (the default 0.25 MPa puts the isometric block deeper into the descending limb).
   MaterialConstants default_constants()
   {
-    return MaterialConstants::from(MechanicsParameters());
+    MaterialConstants c = MaterialConstants::from(MechanicsParameters());
+    c.sigma_ten         = 0.03;
+    return c;
   }
 
   SolverSettings settings(const unsigned int refinements = 0)
@@ -108,6 +112,71 @@ TEST(MechanicsSolver, UniaxialStretchMatchesAnalyticNominalStress)
                                1e-10));
           EXPECT_LT(solver.max_volume_change(), 1e-8);
         }
+}
+
+/*
+ * The force-velocity relation in the solver: the cube of the test above, fibres along x, alpha =
+ * 0.8, stretched from lambda_0 = 1 (a static solve) to lambda_1 = 1.01 in dt = 2 ms and back to
+ * lambda_2 = 0.995 in the next 2 ms. The state stays homogeneous, so the nominal stress is the
+ * uniaxial one with the active term times f_V(v_k), v_k = (lambda_k - lambda_{k-1}) / (dt v_max)
+ * (lengthening, then shortening). The second step is also solved by a new solver restored from the
+ * first one's saved state, which must give the same force. If this fails: the rate is not taken
+ * from the previous increment, the solver ignores its time step, or save/restore loses the history.
+ */
+TEST(MechanicsSolver, ForceVelocityInAUniaxialRamp)
+{
+  MaterialConstants c = default_constants();
+  c.sigma_ten         = 0.25;
+  ASSERT_TRUE(c.force_velocity.enabled);
+  const auto mesh        = make_block_mesh(Point<3>(1, 1, 1), {{1, 1, 1}});
+  SolverSettings tight   = settings();
+  tight.newton_tolerance = 1e-13;
+  const double alpha = 0.8, dt = 2e-3;
+  const auto nominal = [&](const double lambda, const double f_V) {
+    const ForceLength fl;
+    return c.c1 * (lambda - 1 / (lambda * lambda)) + c.c2 * (1 - std::pow(lambda, -3)) +
+           (c.sigma_pass * fl.passive(lambda) + alpha * c.sigma_ten * fl.active(lambda) * f_V) /
+             lambda;
+  };
+  QuasiStaticSolver solver(mesh, c, tight);
+  solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+  uniaxial_conditions(solver, 1.0);
+  solver.solve(); // static: no time step yet
+  EXPECT_TRUE(approx(solver.attachment_forces()[1].along_line, nominal(1.0, 1.0), 1e-11, 1e-9));
+  solver.set_time_step(dt);
+  double lambda_previous = 1.0;
+  SolverState saved;
+  for (const double lambda : {1.01, 0.995})
+    {
+      uniaxial_conditions(solver, lambda);
+      solver.solve();
+      const double v   = (lambda - lambda_previous) / (dt * c.force_velocity.v_max);
+      const double f_V = c.force_velocity.value(v);
+      EXPECT_TRUE(std::abs(f_V - 1.0) > 0.1) << "the rate is too small to be seen";
+      EXPECT_TRUE(
+        approx(solver.attachment_forces()[1].along_line, nominal(lambda, f_V), 1e-11, 1e-9))
+        << "lambda " << lambda << " v " << v;
+      if (lambda > 1.0)
+        saved = solver.save_state();
+      else
+        {
+          QuasiStaticSolver restored(mesh, c, tight);
+          restored.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+          uniaxial_conditions(restored, 1.01);
+          restored.restore_state(saved); // with the time step it was saved with
+          EXPECT_TRUE(approx(restored.attachment_forces()[1].along_line,
+                             nominal(1.01, c.force_velocity.value(0.01 / (dt * 10.0))),
+                             1e-11,
+                             1e-9));
+          uniaxial_conditions(restored, lambda);
+          restored.solve();
+          EXPECT_TRUE(approx(restored.attachment_forces()[1].along_line,
+                             solver.attachment_forces()[1].along_line,
+                             1e-12,
+                             1e-12));
+        }
+      lambda_previous = lambda;
+    }
 }
 
 /*
