@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
@@ -253,33 +254,57 @@ namespace musculus::app
 
       if (p.force_length_stretches.empty())
         return;
+      // The study starts again from the reference state, with a solver of its own (the series
+      // above leaves the muscle active).
+      mechanics::QuasiStaticSolver study(mesh, constants, settings, comm);
       // Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
       // each length; active = total - passive. Lengths relative to the centroid distance of the
       // end-face attachments, or with a force path to the muscle's extent along the tendon's line
       // of action (the belly length; the insertion moves by (stretch - 1) times it).
-      double length = solver.attachment_centroid(0).distance(solver.attachment_centroid(1));
+      double length = study.attachment_centroid(0).distance(study.attachment_centroid(1));
       if (settings.transmission != mechanics::ForceTransmission::end_faces)
         {
           double low = std::numeric_limits<double>::max(), high = -low;
           for (const auto &element : mesh.elements)
             for (const auto &node : element.nodes)
               {
-                const double s = node * solver.line_of_action();
+                const double s = node * study.line_of_action();
                 low            = std::min(low, s);
                 high           = std::max(high, s);
               }
           length = high - low;
         }
       std::vector<std::vector<double>> rows;
+      // The activation time in steps: a quarter to rise, the rest held (and a quarter to fall).
+      const unsigned int n_active =
+        static_cast<unsigned int>(std::lround(p.force_length_activation_ms / p.time_step_ms));
+      const unsigned int n_ramp = std::max(1u, n_active / 4);
+      const auto activate       = [&](const double from, const double to, const unsigned int n) {
+        study.set_time_step(p.time_step_ms * 1e-3);
+        for (unsigned int k = 1; k <= n; ++k)
+          {
+            const double a = from + (to - from) * std::min(1.0, double(k) / n_ramp);
+            study.set_uniform_activation(mechanics::ActiveState{a, 0, 0, 0});
+            study.solve();
+          }
+        study.set_time_step(0.0);
+      };
       for (const double stretch : p.force_length_stretches)
         {
-          solver.set_attachment_displacement((stretch - 1.0) * length);
-          solver.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
-          solver.solve();
-          const double passive = solver.attachment_forces()[0].along_line;
-          solver.set_uniform_activation(mechanics::ActiveState{p.alpha, 0, 0, 0});
-          solver.solve();
-          const double total = solver.attachment_forces()[0].along_line;
+          study.set_attachment_displacement((stretch - 1.0) * length);
+          study.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
+          study.solve(); // passive: static
+          const double passive = study.attachment_forces()[0].along_line;
+          if (n_active == 0)
+            {
+              study.set_uniform_activation(mechanics::ActiveState{p.alpha, 0, 0, 0});
+              study.solve();
+            }
+          else
+            activate(0.0, p.alpha, n_active);
+          const double total = study.attachment_forces()[0].along_line;
+          if (n_active > 0)
+            activate(p.alpha, 0.0, n_ramp);
           rows.push_back({stretch, stretch * length, passive, total, total - passive});
           if (root)
             std::cout << "  force-length: stretch " << stretch << "  passive " << passive

@@ -229,6 +229,15 @@ namespace musculus::mechanics
                       Patterns::List(Patterns::Double(0.1, 3)),
                       "Muscle lengths relative to the rest length for the force-length study "
                       "(passive and active isometric force); empty: no study. SPEC.md section 7.");
+    prm.declare_entry(
+      "Force-length activation time",
+      "200",
+      Patterns::Double(0),
+      "Force-length study: at each length alpha rises from 0 to Activation over the "
+      "first quarter of this time (ms, in steps of Time step) and is held; the "
+      "active force is read at its end, then alpha falls back to 0 over the same "
+      "quarter. Time lets the force-velocity relation hold the fibres past "
+      "lambda_opt (doc/mechanics.md); 0: one static solve per length (no rate).");
     prm.leave_subsection();
   }
 
@@ -278,10 +287,11 @@ namespace musculus::mechanics
     for (const int n : dealii::Utilities::string_to_int(
            dealii::Utilities::split_string_list(prm.get("Block elements"))))
       block_elements.push_back(n);
-    block_bulge            = prm.get_double("Block bulge");
-    end_time_ms            = prm.get_double("End time");
-    time_step_ms           = prm.get_double("Time step");
-    force_length_stretches = doubles(prm.get("Force-length stretches"));
+    block_bulge                = prm.get_double("Block bulge");
+    end_time_ms                = prm.get_double("End time");
+    time_step_ms               = prm.get_double("Time step");
+    force_length_stretches     = doubles(prm.get("Force-length stretches"));
+    force_length_activation_ms = prm.get_double("Force-length activation time");
     prm.leave_subsection();
   }
 } // namespace musculus::mechanics

@@ -70,6 +70,7 @@ namespace musculus::mechanics
     double end_time_ms  = 0.0;
     double time_step_ms = 1.0;
     std::vector<double> force_length_stretches; ///< muscle lengths / rest length for the study
+    double force_length_activation_ms = 200.0;  ///< activation time per length (0: static)
 
     static void declare_parameters(dealii::ParameterHandler &prm);
     void parse_parameters(dealii::ParameterHandler &prm);

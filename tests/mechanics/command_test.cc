@@ -85,6 +85,35 @@ TEST(MechanicsCommand, ForceAboveRestSubtractsThePassiveForce)
   EXPECT_GT(rows.rows[1][above], 1.0);
 }
 
+/*
+ * The force-length study on the straight block held at its end faces: at the rest length the
+ * isometric block is homogeneous (u = 0), so the active force after the activation time is exactly
+ * sigma_ten f_active(1) area = 25 N and the passive force 0; stretched by 5 % the passive force is
+ * positive and the total exceeds it. If this fails, the study's rows, the activation ramp or the
+ * fresh solver it starts from are wrong.
+ */
+TEST(MechanicsCommand, ForceLengthStudyWritesPassiveAndActiveForce)
+{
+  const std::string dir = output_dir("force-length");
+  std::string out;
+  ASSERT_EQ(run_command(program() + " mechanics" + block + " -p 'Mechanics/Block elements=2,1,1'" +
+                          " -p 'Mechanics/Force-length stretches=1,1.05'" +
+                          " -p 'Mechanics/Force-length activation time=8' --no-plot --output-dir " +
+                          dir,
+                        &out),
+            0)
+    << out;
+  const auto table = musculus::io::read_csv(dir + "/force_length.csv",
+                                            {"stretch", "passive_force_N", "total_force_N"});
+  ASSERT_EQ(table.rows.size(), 2u);
+  const std::size_t passive = table.column("passive_force_N"),
+                    total   = table.column("total_force_N");
+  EXPECT_TRUE(approx(table.rows[0][passive], 0.0, 1e-9));
+  EXPECT_TRUE(approx(table.rows[0][total], 25.0, 0, 1e-8));
+  EXPECT_GT(table.rows[1][passive], 0.05);
+  EXPECT_GT(table.rows[1][total], table.rows[1][passive] + 1.0);
+}
+
 // If this fails, the distributed solve (mesh partition, ghost values, MUMPS, reaction sums over
 // processes) gives a different force on 2 processes than on 1.
 TEST(MechanicsCommand, TwoProcessesGiveTheSameForce)
