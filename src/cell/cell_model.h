@@ -1,5 +1,7 @@
 #pragma once
 
+#include "cell/simd_intrinsics.h"
+
 #include <xsimd/xsimd.hpp>
 
 #include <memory>

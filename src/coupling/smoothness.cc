@@ -2,6 +2,8 @@
 
 #include "io/input_error.h"
 
+#include "cell/simd_intrinsics.h"
+
 #include <Eigen/Dense>
 
 namespace musculus::coupling
