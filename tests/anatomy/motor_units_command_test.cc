@@ -61,7 +61,9 @@ namespace
                              "fibres.vtp"})
       EXPECT_TRUE(fs::exists(dir + "/" + file)) << file;
     if (expect_png)
-      EXPECT_GT(fs::file_size(dir + "/motor_units.png"), 10000u);
+      {
+        EXPECT_GT(fs::file_size(dir + "/motor_units.png"), 10000u);
+      }
 
     const auto summary = nlohmann::json::parse(read_text(dir + "/summary.json"));
     for (const char *key : {"mesh_volume_mm3",

@@ -269,6 +269,8 @@ TEST(TaMesh, InverseMapRoundTrip)
                 EXPECT_LE(r.xi[d], 1);
               }
             if (dealii::determinant(jacobian(e, xi)) > 0)
-              EXPECT_LT(r.xi.distance(xi), 1e-7) << "element " << e.number;
+              {
+                EXPECT_LT(r.xi.distance(xi), 1e-7) << "element " << e.number;
+              }
           }
 }

@@ -296,7 +296,7 @@ TEST(CellModel, StiffChainJacobian)
                 {
                   J[j][j + 1] = a[link].get(0);
                   J[j + 1][j] = a[link + 1].get(0);
-                  for (const auto [r, c] : {std::pair{j, j + 1}, std::pair{j + 1, j}})
+                  for (const auto &[r, c] : {std::pair{j, j + 1}, std::pair{j + 1, j}})
                     EXPECT_TRUE(approx(J[r][c], derivative(chain[r], chain[c]), 1e-6, 1e-5))
                       << name << " J(" << model->state_info()[chain[r]].name << ", "
                       << model->state_info()[chain[c]].name << ")";

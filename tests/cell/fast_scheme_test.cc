@@ -125,7 +125,9 @@ TEST(FastScheme, StableAtTwiceTheDefaultStep)
         TwitchErrors e{};
         EXPECT_NO_THROW(e = twitch_errors(name, 2 * default_fast_dt, scheme)) << name;
         if (scheme == FastScheme::rush_larsen_heun)
-          EXPECT_LE(e.max_dA_2_relative, 2e-3) << name;
+          {
+            EXPECT_LE(e.max_dA_2_relative, 2e-3) << name;
+          }
       }
 }
 

@@ -42,8 +42,10 @@ namespace
         // N); from the relaxed state it drifted by 7e-5 N/ms even after 1 s of relaxation. A
         // firing or an activation leak moves it by >1e-2 of the peak.
         if (f.t[k] <= first)
-          EXPECT_LT(std::abs(f.above_rest[k]), 1e-4 * peak)
-            << "force changed before any firing, t = " << f.t[k];
+          {
+            EXPECT_LT(std::abs(f.above_rest[k]), 1e-4 * peak)
+              << "force changed before any firing, t = " << f.t[k];
+          }
         // The two attachments balance (no body force): sum of the reaction vectors ~ 0.
         const auto &r          = f.columns[k];
         const double imbalance = std::sqrt(std::pow(r[6] + r[9], 2) + std::pow(r[7] + r[10], 2) +

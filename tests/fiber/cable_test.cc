@@ -118,7 +118,7 @@ TEST(Cable, HeatEquationSecondOrderInSpace)
 // against the semi-discrete exact solution so that the spatial error does not mask it.
 TEST(Cable, HeatEquationTimeOrder)
 {
-  for (const auto [theta, expected] : {std::pair{0.5, 2.0}, std::pair{1.0, 1.0}})
+  for (const auto &[theta, expected] : {std::pair{0.5, 2.0}, std::pair{1.0, 1.0}})
     {
       std::vector<double> errors;
       for (const double dt : {0.05, 0.025, 0.0125, 0.00625})

@@ -51,7 +51,9 @@ TEST(Fibre, PropagatesSymmetricallyFromTheMidpoint)
   for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
     if (std::abs(fibre.position(i) - fibre.midpoint()) >
         fibre.spec().stimulus.length / 2 + fibre.spacing())
-      ASSERT_EQ(fibre.upstrokes()[i].times().size(), 1u) << "node " << i;
+      {
+        ASSERT_EQ(fibre.upstrokes()[i].times().size(), 1u) << "node " << i;
+      }
 }
 
 // Wrong if the unit conversion at the cell interface were off (the factor-100 pitfall of the data
