@@ -18,6 +18,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(MUSCULUS_NATIVE "Build the hot kernels (cell, fiber) for this machine's SIMD width (-march=native)" ON)
 option(MUSCULUS_BUILD_TESTS "Build the test suite" ON)
 option(MUSCULUS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+# ON in the Makefile's build (make test, hence CI): a new warning in a musculus source fails the
+# build. -Werror goes on musculus' own targets only, never on deal.II or the other libraries.
+option(MUSCULUS_WERROR "Treat warnings as errors in musculus' own targets" OFF)
 
 find_package(SUNDIALS QUIET)
 find_package(LibXml2 REQUIRED)
@@ -31,11 +34,15 @@ find_package(Python3 COMPONENTS Interpreter)
 get_filename_component(MUSCULUS_SHARED_DATA_DEFAULT "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
 set(MUSCULUS_SHARED_DATA "${MUSCULUS_SHARED_DATA_DEFAULT}" CACHE PATH "Path to shared/data")
 
-# musculus_setup_target(<target> [SIMD]): warnings, deal.II flags and libraries; SIMD adds -march=native.
+# musculus_setup_target(<target> [SIMD]): warnings (errors with MUSCULUS_WERROR), deal.II flags and
+# libraries; SIMD adds -march=native.
 function(musculus_setup_target target)
   cmake_parse_arguments(ARG "SIMD" "" "" ${ARGN})
   deal_ii_setup_target(${target})
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wno-unused-parameter)
+  if(MUSCULUS_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
   target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR}/src)
   if(ARG_SIMD AND MUSCULUS_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)

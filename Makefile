@@ -5,6 +5,9 @@ BUILD  ?= build
 JOBS   ?= $(shell nproc)
 OUTPUT ?= output
 CTEST_ARGS ?=
+# ON: a warning in a musculus source fails the build (MUSCULUS_WERROR), so `make test` and CI catch
+# it. WERROR=OFF for a compiler that warns where Debian 12's GCC 12 does not.
+WERROR ?= ON
 
 .PHONY: all deps configure run test test-long bench format clean
 
@@ -14,8 +17,10 @@ all: configure
 deps:
 	@bash scripts/install-deps.sh
 
+# Configures once, and again only if the build directory's MUSCULUS_WERROR is not $(WERROR).
 configure: deps
-	@[ -f $(BUILD)/build.ninja ] || cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release >/dev/null
+	@[ -f $(BUILD)/build.ninja ] && grep -qx 'MUSCULUS_WERROR:BOOL=$(WERROR)' $(BUILD)/CMakeCache.txt || \
+	  cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release -DMUSCULUS_WERROR=$(WERROR) >/dev/null
 
 run: all
 	@bash scripts/run-default.sh $(BUILD) $(OUTPUT)
