@@ -22,9 +22,9 @@ option(MUSCULUS_BUILD_BENCHMARKS "Build the benchmarks" ON)
 # build. -Werror goes on musculus' own targets only, never on deal.II or the other libraries.
 option(MUSCULUS_WERROR "Treat warnings as errors in musculus' own targets" OFF)
 
-find_package(SUNDIALS QUIET)
+find_package(SUNDIALS 6 REQUIRED) # CVODE, the 6.x API (SUNContext)
 find_package(LibXml2 REQUIRED)
-find_package(CLI11 QUIET)
+find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)

@@ -24,9 +24,7 @@ set_source_files_properties(fiber_cv.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_
 target_link_libraries(musculus_app musculus::fiber)
 target_link_libraries(musculus_app musculus::coupling)
 set_source_files_properties(run.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools")
-if(TARGET CLI11::CLI11)
-  target_link_libraries(musculus_app CLI11::CLI11)
-endif()
+target_link_libraries(musculus_app CLI11::CLI11)
 
 add_executable(musculus main.cc)
 musculus_setup_target(musculus)
