@@ -371,13 +371,6 @@ namespace musculus::anatomy
 
       double real(const std::string &what) { return parse_double(expect(what), location(), what); }
 
-      /// Skips the rest of the current line.
-      void skip_line()
-      {
-        line_stream.str("");
-        line_stream.clear();
-      }
-
       std::string location() const { return filename + ":" + std::to_string(line_number); }
 
       const std::string filename;

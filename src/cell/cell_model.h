@@ -78,7 +78,6 @@ namespace musculus::cell
 
     /// The model's own stimulus (default: none).
     virtual void set_own_stimulus(const OwnStimulus stimulus) { own_stimulus = stimulus; }
-    OwnStimulus get_own_stimulus() const { return own_stimulus; }
 
     /// The own stimulus current at time @p t (uA/cm^2, depolarizing when positive; 0 when none).
     /// rhs() and rhs_batch() add it to i_app.

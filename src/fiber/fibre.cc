@@ -230,18 +230,6 @@ namespace musculus::fiber
     return fiber::conduction_velocity(positions(), activation_times(), midpoint(), event);
   }
 
-  bool Fibre::is_uniform() const
-  {
-    for (unsigned int s = 0; s < ns; ++s)
-      {
-        const double *v = state(s);
-        for (unsigned int i = 1; i < n; ++i)
-          if (std::abs(v[i] - v[0]) > 1e-13 * (1 + std::abs(v[0])))
-            return false;
-      }
-    return true;
-  }
-
   void Fibre::broadcast_node0()
   {
     for (unsigned int s = 0; s < ns; ++s)

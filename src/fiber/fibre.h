@@ -157,8 +157,6 @@ namespace musculus::fiber
     std::string step_advice() const;
     /// One diffusion step of length dt.
     void diffusion_step(double dt);
-    /// Whether every node's state equals node 0's (then diffusion is zero and one cell suffices).
-    bool is_uniform() const;
     void broadcast_node0();
 
     std::shared_ptr<const cell::CellModel> cell_model;

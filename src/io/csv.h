@@ -20,8 +20,6 @@ namespace musculus::io
     /// Writes one row; its length must equal the number of columns.
     void write_row(const std::vector<double> &values);
 
-    std::size_t n_columns() const { return n_cols; }
-
   private:
     std::string filename;
     std::ofstream out;
