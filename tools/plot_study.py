@@ -106,9 +106,14 @@ def plot_runs(plt, outdir, runs):
                 f"R^2 = {s['r2_published']:.4f}"
         ax.plot(t, y, color=colour, lw=1, label=label)
         ax.plot(t, fit, color=colour, lw=1.5, ls="--")
+    save_force_axes(fig, ax, outdir, "force curves (solid) and 6th-order fits (dashed)")
+
+
+def save_force_axes(fig, ax, outdir, title):
+    """Labels the force-curve axes, titles them and writes OUTDIR/study.png."""
     ax.set_xlabel("time (ms)")
     ax.set_ylabel("force along the line of action (N)")
-    ax.set_title("force curves (solid) and 6th-order fits (dashed)")
+    ax.set_title(title)
     ax.legend(fontsize=8)
     fig.tight_layout()
     out = os.path.join(outdir, "study.png")
@@ -139,14 +144,7 @@ def plot_seeds(plt, outdir, cases):
         ax.plot(t, mean, color=colour, lw=1.2, label=label)
         ax.fill_between(t, [m - d for m, d in zip(mean, sd)], [m + d for m, d in zip(mean, sd)],
                         color=colour, alpha=0.25, lw=0)
-    ax.set_xlabel("time (ms)")
-    ax.set_ylabel("force along the line of action (N)")
-    ax.set_title("mean force curve over the seeds (line) ± 1 sd (band)")
-    ax.legend(fontsize=8)
-    fig.tight_layout()
-    out = os.path.join(outdir, "study.png")
-    fig.savefig(out, dpi=120)
-    print(out)
+    save_force_axes(fig, ax, outdir, "mean force curve over the seeds (line) ± 1 sd (band)")
 
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
     x = list(range(len(stats)))
