@@ -1,6 +1,7 @@
 add_library(musculus_io STATIC
   atomic_file.cc
   csv.cc
+  number_format.cc
   parameter_file.cc
   progress.cc
   vtk_polydata.cc
