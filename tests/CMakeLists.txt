@@ -47,6 +47,7 @@ function(musculus_add_test name)
 endfunction()
 
 add_subdirectory(io)
+add_subdirectory(geometry)
 add_subdirectory(anatomy)
 add_subdirectory(coupling)
 add_subdirectory(cell)

@@ -139,17 +139,11 @@ namespace musculus::anatomy
     std::shared_ptr<dealii::Triangulation<3>> triangulation;
   };
 
-  /// The value of the 1D quadratic Lagrange basis function @p i (nodes 0, 1/2, 1) at @p t.
-  double quadratic_basis(unsigned int i, double t);
-
-  /// The derivative of the 1D quadratic Lagrange basis function @p i at @p t.
-  double quadratic_basis_derivative(unsigned int i, double t);
-
   /// The tri-quadratic map x(xi) of an element at local coordinates xi in [0,1]^3 (SPEC.md section
-  /// 1).
+  /// 1): geometry::map_to_physical of its nodes.
   dealii::Point<3> map_to_physical(const Element &element, const dealii::Point<3> &xi);
 
-  /// The Jacobian dx/dxi (column j = dx/dxi_j) of the tri-quadratic map.
+  /// The Jacobian dx/dxi (column j = dx/dxi_j) of the tri-quadratic map: geometry::jacobian.
   dealii::Tensor<2, 3> jacobian(const Element &element, const dealii::Point<3> &xi);
 
   /// The result of map_to_reference().

@@ -9,4 +9,4 @@ add_library(musculus_mechanics STATIC
 )
 add_library(musculus::mechanics ALIAS musculus_mechanics)
 musculus_setup_target(musculus_mechanics)
-target_link_libraries(musculus_mechanics musculus::io)
+target_link_libraries(musculus_mechanics musculus::io musculus::geometry musculus::anatomy)

@@ -8,54 +8,6 @@
 
 namespace musculus::mechanics
 {
-  namespace
-  {
-    // Quadratic Lagrange basis on the nodes 0, 1/2, 1 and its derivative.
-    inline void basis(const double x, double (&N)[3], double (&dN)[3])
-    {
-      N[0]  = 2.0 * (x - 0.5) * (x - 1.0);
-      N[1]  = -4.0 * x * (x - 1.0);
-      N[2]  = 2.0 * x * (x - 0.5);
-      dN[0] = 4.0 * x - 3.0;
-      dN[1] = -8.0 * x + 4.0;
-      dN[2] = 4.0 * x - 1.0;
-    }
-  } // namespace
-
-  dealii::Point<3> element_point(const anatomy::Element &element, const dealii::Point<3> &xi)
-  {
-    double N[3][3], dN[3][3];
-    for (unsigned int d = 0; d < 3; ++d)
-      basis(xi[d], N[d], dN[d]);
-    dealii::Point<3> x;
-    for (unsigned int k = 0; k < 3; ++k)
-      for (unsigned int j = 0; j < 3; ++j)
-        for (unsigned int i = 0; i < 3; ++i)
-          x += (N[0][i] * N[1][j] * N[2][k]) * element.nodes[i + 3 * j + 9 * k];
-    return x;
-  }
-
-  dealii::Tensor<2, 3> element_jacobian(const anatomy::Element &element, const dealii::Point<3> &xi)
-  {
-    double N[3][3], dN[3][3];
-    for (unsigned int d = 0; d < 3; ++d)
-      basis(xi[d], N[d], dN[d]);
-    dealii::Tensor<2, 3> jac;
-    for (unsigned int k = 0; k < 3; ++k)
-      for (unsigned int j = 0; j < 3; ++j)
-        for (unsigned int i = 0; i < 3; ++i)
-          {
-            const dealii::Point<3> &x = element.nodes[i + 3 * j + 9 * k];
-            const double g[3]         = {dN[0][i] * N[1][j] * N[2][k],
-                                         N[0][i] * dN[1][j] * N[2][k],
-                                         N[0][i] * N[1][j] * dN[2][k]};
-            for (unsigned int a = 0; a < 3; ++a)
-              for (unsigned int d = 0; d < 3; ++d)
-                jac[a][d] += x[a] * g[d];
-          }
-    return jac;
-  }
-
   anatomy::MuscleMesh
   make_block_mesh(const dealii::Point<3> &size,
                   const std::array<unsigned int, 3> &n_elements,

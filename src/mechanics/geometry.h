@@ -1,6 +1,7 @@
 #pragma once
 
 #include "anatomy/muscle_mesh.h"
+#include "geometry/triquadratic.h"
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
@@ -10,13 +11,18 @@
 
 namespace musculus::mechanics
 {
-  /**
-   * The tri-quadratic map x(xi) of @p element at xi in [0,1]^3 (SPEC.md section 1; nodes numbered
-   * i + 3 j + 9 k), and its Jacobian dx/dxi (column d = dx/dxi_d).
-   */
-  dealii::Point<3> element_point(const anatomy::Element &element, const dealii::Point<3> &xi);
-  dealii::Tensor<2, 3> element_jacobian(const anatomy::Element &element,
-                                        const dealii::Point<3> &xi);
+  /// The tri-quadratic map x(xi) of @p element (geometry::map_to_physical of its nodes).
+  inline dealii::Point<3> element_point(const anatomy::Element &element, const dealii::Point<3> &xi)
+  {
+    return geometry::map_to_physical(element.nodes, xi);
+  }
+
+  /// Its Jacobian dx/dxi (column d = dx/dxi_d): geometry::jacobian.
+  inline dealii::Tensor<2, 3> element_jacobian(const anatomy::Element &element,
+                                               const dealii::Point<3> &xi)
+  {
+    return geometry::jacobian(element.nodes, xi);
+  }
 
   /**
    * A MuscleMesh made from a deal.II generated box [0, size] with @p n_elements per direction
