@@ -1,5 +1,6 @@
 # One library target per scale (STYLE.md); the program links them all.
 add_subdirectory(io)
+add_subdirectory(random)
 add_subdirectory(cell)
 add_subdirectory(fiber)
 add_subdirectory(anatomy)

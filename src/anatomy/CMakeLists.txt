@@ -2,20 +2,26 @@
 add_library(musculus_anatomy STATIC
   anatomy_output.cc
   architecture.cc
+  cmiss_reader.cc
   exgrid_reader.cc
   fibre_embedding.cc
+  flat_face.cc
   given_motor_units.cc
+  gmsh_groups.cc
+  gmsh_reader.cc
   geometry.cc
   mesh_readers.cc
+  mesh_text.cc
   mesh_writers.cc
   muscle_mesh.cc
   parameters.cc
+  ta_template.cc
   motor_unit_parameters.cc
   motor_units.cc
 )
 add_library(musculus::anatomy ALIAS musculus_anatomy)
 musculus_setup_target(musculus_anatomy)
-target_link_libraries(musculus_anatomy musculus::io)
+target_link_libraries(musculus_anatomy musculus::io musculus::random)
 # The shipped meshes (data/tibialis_anterior.msh): relative mesh files not in the working directory
 # are looked up there, as the app finds tools/.
 set_source_files_properties(geometry.cc PROPERTIES COMPILE_DEFINITIONS MUSCULUS_DATA_DIR="${CMAKE_SOURCE_DIR}/data")

@@ -1,9 +1,9 @@
 #include "anatomy/fibre_embedding.h"
 
+#include "anatomy/flat_face.h"
 #include "io/input_error.h"
 
 #include <deal.II/base/quadrature_lib.h>
-#include <deal.II/lac/full_matrix.h>
 
 #include <algorithm>
 #include <array>
@@ -112,238 +112,6 @@ namespace musculus::anatomy
       return t;
     }
 
-    /// Tensor-product Lagrange polynomials of degree 4 on equispaced nodes in [0,1]^2: the space of
-    /// the flat face maps below (on the TA's start faces, degree 2, that of the faces, leaves an
-    /// rms error of 10-40 % in the metric and up to 5 % in the area; degree 4 3-11 %, 20 % on the
-    /// small element 102, and under 1 % in the area).
-    constexpr unsigned int flat_degree  = 4;
-    constexpr unsigned int n_flat_nodes = (flat_degree + 1) * (flat_degree + 1);
-
-    /// Values and derivatives of the 1D Lagrange polynomials of degree flat_degree at @p t.
-    void lagrange_1d(const double t,
-                     std::array<double, flat_degree + 1> &value,
-                     std::array<double, flat_degree + 1> &derivative)
-    {
-      for (unsigned int i = 0; i <= flat_degree; ++i)
-        {
-          const double ti = double(i) / flat_degree;
-          value[i]        = 1;
-          derivative[i]   = 0;
-          for (unsigned int m = 0; m <= flat_degree; ++m)
-            if (m != i)
-              {
-                const double tm = double(m) / flat_degree;
-                double product  = 1 / (ti - tm);
-                for (unsigned int j = 0; j <= flat_degree; ++j)
-                  if (j != i && j != m)
-                    product *= (t - double(j) / flat_degree) / (ti - double(j) / flat_degree);
-                derivative[i] += product;
-                value[i] *= (t - tm) / (ti - tm);
-              }
-        }
-    }
-
-    /// The 2D shape functions at (a, b) and their derivatives along a and b (node i + 5 j at (i/4,
-    /// j/4)).
-    struct FlatShape
-    {
-      std::array<double, n_flat_nodes> value, d_a, d_b;
-      FlatShape(const double a, const double b)
-      {
-        std::array<double, flat_degree + 1> va, da, vb, db;
-        lagrange_1d(a, va, da);
-        lagrange_1d(b, vb, db);
-        for (unsigned int j = 0; j <= flat_degree; ++j)
-          for (unsigned int i = 0; i <= flat_degree; ++i)
-            {
-              value[i + (flat_degree + 1) * j] = va[i] * vb[j];
-              d_a[i + (flat_degree + 1) * j]   = da[i] * vb[j];
-              d_b[i + (flat_degree + 1) * j]   = va[i] * db[j];
-            }
-      }
-    };
-
-    /**
-     * A start face laid flat with the lengths measured perpendicular to the fibres (SPEC.md section
-     * 2): a map p(a, b) into the plane whose metric Dp^T Dp matches, in the least-squares sense
-     * over the face, the face's metric perpendicular to the local fibre direction t(a, b),
-     * G = [x_a x_b]^T (I - t t^T) [x_a x_b]. A square lattice of pitch d in the p plane then puts
-     * seeds about d apart perpendicular to each seed's own fibre, and the face takes about
-     * \f$\int |(x_a \times x_b) \cdot t|\,da\,db / d^2\f$ fibres (its cross-section perpendicular
-     * to the fibres over d^2). Where the fibres of the face are parallel, G is flat and p is the
-     * projection onto the plane normal to them (the starting guess, which then is the solution).
-     * Where they fan out, no single plane is normal to all of them: on the TA, whose start faces'
-     * fibres fan out by up to 37 degrees and run nearly along the face near some edges, the plane
-     * normal to the fibre at a face's centre gives an 11 % larger cross-section than the local
-     * directions (up to 26 % on one face, 36 % smaller on another).
-     *
-     * p is a tensor-product polynomial of degree flat_degree, fitted by Levenberg–Marquardt from
-     * the projection onto the plane (e1, e2).
-     */
-    class FlatFace
-    {
-    public:
-      FlatFace(const Element &element,
-               const unsigned int face,
-               const dealii::Tensor<1, 3> &e1,
-               const dealii::Tensor<1, 3> &e2)
-      {
-        const auto ab = std::array<unsigned int, 2>{
-          {element.fibre.axis == 0 ? 1u : 0u, element.fibre.axis == 2 ? 1u : 2u}};
-        for (unsigned int j = 0; j <= flat_degree; ++j)
-          for (unsigned int i = 0; i <= flat_degree; ++i)
-            {
-              const dealii::Point<3> x = map_to_physical(
-                element, face_to_cell(face, double(i) / flat_degree, double(j) / flat_degree));
-              nodes[i + (flat_degree + 1) * j] = {{x * e1, x * e2}};
-            }
-
-        // The target metric at Gauss points of the face.
-        struct Sample
-        {
-          FlatShape shape;
-          double weight;
-          double G[3]; // G_aa, G_ab, G_bb
-        };
-        const dealii::QGauss<1> q(8);
-        std::vector<Sample> samples;
-        double area = 0;
-        for (unsigned int j = 0; j < q.size(); ++j)
-          for (unsigned int i = 0; i < q.size(); ++i)
-            {
-              const double a = q.point(i)[0], b = q.point(j)[0];
-              const dealii::Tensor<2, 3> J = jacobian(element, face_to_cell(face, a, b));
-              dealii::Tensor<1, 3> xa, xb, t;
-              for (unsigned int r = 0; r < 3; ++r)
-                {
-                  xa[r] = J[r][ab[0]];
-                  xb[r] = J[r][ab[1]];
-                  t[r]  = J[r][element.fibre.axis];
-                }
-              t /= t.norm();
-              const dealii::Tensor<1, 3> pa = xa - (xa * t) * t, pb = xb - (xb * t) * t;
-              samples.push_back(
-                Sample{FlatShape(a, b), q.weight(i) * q.weight(j), {pa * pa, pa * pb, pb * pb}});
-              area += q.weight(i) * q.weight(j) * std::abs(dealii::cross_product_3d(xa, xb) * t);
-            }
-        if (!(area > 0))
-          return;
-
-        // Levenberg–Marquardt on the residuals sqrt(w) (M - G) / area, M = Dp^T Dp (the
-        // off-diagonal entry counted twice, as in the Frobenius norm).
-        constexpr unsigned int n_unknowns = 2 * n_flat_nodes;
-        const unsigned int n_residuals    = 3 * samples.size();
-        const auto evaluate = [&](const std::array<std::array<double, 2>, n_flat_nodes> &p,
-                                  std::vector<double> &r,
-                                  dealii::FullMatrix<double> *jacobian_matrix) {
-          r.assign(n_residuals, 0.0);
-          double cost = 0;
-          for (unsigned int s = 0; s < samples.size(); ++s)
-            {
-              const Sample &sample = samples[s];
-              double pa[2] = {0, 0}, pb[2] = {0, 0};
-              for (unsigned int n = 0; n < n_flat_nodes; ++n)
-                for (unsigned int c = 0; c < 2; ++c)
-                  {
-                    pa[c] += sample.shape.d_a[n] * p[n][c];
-                    pb[c] += sample.shape.d_b[n] * p[n][c];
-                  }
-              const double scale = std::sqrt(sample.weight) / area;
-              r[3 * s]           = scale * (pa[0] * pa[0] + pa[1] * pa[1] - sample.G[0]);
-              r[3 * s + 1]       = scale * M_SQRT2 * (pa[0] * pb[0] + pa[1] * pb[1] - sample.G[1]);
-              r[3 * s + 2]       = scale * (pb[0] * pb[0] + pb[1] * pb[1] - sample.G[2]);
-              for (unsigned int k = 0; k < 3; ++k)
-                cost += r[3 * s + k] * r[3 * s + k];
-              if (jacobian_matrix)
-                for (unsigned int n = 0; n < n_flat_nodes; ++n)
-                  for (unsigned int c = 0; c < 2; ++c)
-                    {
-                      const double na = sample.shape.d_a[n], nb = sample.shape.d_b[n];
-                      (*jacobian_matrix)(3 * s, 2 * n + c) = scale * 2 * na * pa[c];
-                      (*jacobian_matrix)(3 * s + 1, 2 * n + c) =
-                        scale * M_SQRT2 * (na * pb[c] + nb * pa[c]);
-                      (*jacobian_matrix)(3 * s + 2, 2 * n + c) = scale * 2 * nb * pb[c];
-                    }
-            }
-          return cost;
-        };
-        std::vector<double> r, r_trial;
-        dealii::FullMatrix<double> Jr(n_residuals, n_unknowns), A(n_unknowns, n_unknowns);
-        double cost   = evaluate(nodes, r, &Jr);
-        double lambda = 1e-3;
-        bool stalled  = false;
-        for (unsigned int iteration = 0; iteration < 200 && cost > 1e-24 && !stalled; ++iteration)
-          {
-            std::vector<double> g(n_unknowns, 0.0);
-            for (unsigned int u = 0; u < n_unknowns; ++u)
-              {
-                for (unsigned int k = 0; k < n_residuals; ++k)
-                  g[u] += Jr(k, u) * r[k];
-                for (unsigned int v = 0; v <= u; ++v)
-                  {
-                    double sum = 0;
-                    for (unsigned int k = 0; k < n_residuals; ++k)
-                      sum += Jr(k, u) * Jr(k, v);
-                    A(u, v) = A(v, u) = sum;
-                  }
-              }
-            bool improved = false;
-            while (!improved && lambda < 1e10)
-              {
-                dealii::FullMatrix<double> M(A);
-                for (unsigned int u = 0; u < n_unknowns; ++u)
-                  M(u, u) += lambda * (A(u, u) + 1e-12);
-                M.gauss_jordan();
-                auto trial = nodes;
-                for (unsigned int u = 0; u < n_unknowns; ++u)
-                  for (unsigned int v = 0; v < n_unknowns; ++v)
-                    trial[u / 2][u % 2] -= M(u, v) * g[v];
-                const double trial_cost = evaluate(trial, r_trial, nullptr);
-                if (trial_cost < cost)
-                  {
-                    improved               = true;
-                    const double reduction = (cost - trial_cost) / cost;
-                    nodes                  = trial;
-                    cost                   = evaluate(nodes, r, &Jr);
-                    lambda                 = std::max(1e-12, lambda / 3);
-                    stalled                = reduction < 1e-10;
-                  }
-                else
-                  lambda *= 4;
-              }
-            stalled = stalled || !improved;
-          }
-      }
-
-      /// p(a, b).
-      std::array<double, 2> map(const double a, const double b) const
-      {
-        const FlatShape shape(a, b);
-        std::array<double, 2> p{{0, 0}};
-        for (unsigned int n = 0; n < n_flat_nodes; ++n)
-          for (unsigned int c = 0; c < 2; ++c)
-            p[c] += shape.value[n] * nodes[n][c];
-        return p;
-      }
-
-      /// (dp/da, dp/db) at (a, b), as {dp0/da, dp0/db, dp1/da, dp1/db}.
-      std::array<double, 4> gradient(const double a, const double b) const
-      {
-        const FlatShape shape(a, b);
-        std::array<double, 4> D{{0, 0, 0, 0}};
-        for (unsigned int n = 0; n < n_flat_nodes; ++n)
-          for (unsigned int c = 0; c < 2; ++c)
-            {
-              D[2 * c] += shape.d_a[n] * nodes[n][c];
-              D[2 * c + 1] += shape.d_b[n] * nodes[n][c];
-            }
-        return D;
-      }
-
-    private:
-      std::array<std::array<double, 2>, n_flat_nodes> nodes;
-    };
-
     /// A seed: the chain, the first element's start-face coordinates, the seed's position, the
     /// fibre direction there and the inward unit normal of the start face (into the chain).
     struct Seed
@@ -403,6 +171,273 @@ namespace musculus::anatomy
     return chains;
   }
 
+  namespace
+  {
+    using internal::FlatFace;
+
+    /// One reference direction for all lattices: the coordinate axis least aligned with the fibres
+    /// on average, so that neighbouring start faces get nearly the same lattice.
+    unsigned int reference_axis(const MuscleMesh &mesh,
+                                const std::vector<std::vector<unsigned int>> &chains)
+    {
+      dealii::Tensor<1, 3> mean_abs;
+      for (const auto &chain : chains)
+        {
+          const Element &first = mesh.elements[chain[0]];
+          const auto n         = fibre_direction(first, face_to_cell(start_face(first), 0.5, 0.5));
+          for (unsigned int k = 0; k < 3; ++k)
+            mean_abs[k] += std::abs(n[k]);
+        }
+      unsigned int axis = 0;
+      for (unsigned int k = 1; k < 3; ++k)
+        if (mean_abs[k] < mean_abs[axis])
+          axis = k;
+      return axis;
+    }
+
+    /// The axes (e1, e2) of the lattice plane of a start face whose central fibre direction is
+    /// @p n: e1 the reference axis projected normal to @p n (the next axis if nearly parallel).
+    std::array<dealii::Tensor<1, 3>, 2> lattice_axes(const dealii::Tensor<1, 3> &n,
+                                                     const unsigned int reference_axis)
+    {
+      dealii::Tensor<1, 3> r;
+      r[reference_axis]       = 1;
+      dealii::Tensor<1, 3> e1 = r - (r * n) * n;
+      if (e1.norm() < 1e-3)
+        {
+          r                           = dealii::Tensor<1, 3>();
+          r[(reference_axis + 1) % 3] = 1;
+          e1                          = r - (r * n) * n;
+        }
+      e1 /= e1.norm();
+      return {{e1, dealii::cross_product_3d(n, e1)}};
+    }
+
+    /// The seeds placed so far, with a hash grid of cell size d to drop near-duplicates across
+    /// start faces.
+    class SeedSet
+    {
+    public:
+      explicit SeedSet(const double d)
+          : d(d)
+      {
+      }
+
+      /**
+       * True if @p seed doubles one already placed on a neighbouring start face of the same side.
+       * Two start faces back to back (the two compartments of a bipennate muscle, which both
+       * start on the aponeurosis) give seeds at the same place whose fibres run into opposite
+       * sides: both are kept.
+       */
+      bool is_duplicate(const Seed &seed) const
+      {
+        const auto home = cell_of(seed.x);
+        for (long long dx = -1; dx <= 1; ++dx)
+          for (long long dy = -1; dy <= 1; ++dy)
+            for (long long dz = -1; dz <= 1; ++dz)
+              {
+                const auto it = grid.find({{home[0] + dx, home[1] + dy, home[2] + dz}});
+                if (it == grid.end())
+                  continue;
+                for (const unsigned int other : it->second)
+                  {
+                    if (seeds[other].chain == seed.chain ||
+                        seeds[other].direction * seed.inward <= 0 ||
+                        seed.direction * seeds[other].inward <= 0)
+                      continue;
+                    const dealii::Tensor<1, 3> delta = seed.x - seeds[other].x;
+                    const double along               = delta * seed.direction;
+                    if (delta.norm_square() - along * along < 0.25 * d * d &&
+                        std::abs(along) < 0.5 * d)
+                      return true;
+                  }
+              }
+        return false;
+      }
+
+      void add(const Seed &seed)
+      {
+        grid[cell_of(seed.x)].push_back(seeds.size());
+        seeds.push_back(seed);
+      }
+
+      std::vector<Seed> seeds;
+
+    private:
+      std::array<long long, 3> cell_of(const dealii::Point<3> &x) const
+      {
+        return std::array<long long, 3>{{(long long)std::floor(x[0] / d),
+                                         (long long)std::floor(x[1] / d),
+                                         (long long)std::floor(x[2] / d)}};
+      }
+
+      const double d;
+      std::map<std::array<long long, 3>, std::vector<unsigned int>> grid;
+    };
+
+    /// The flat face sampled on a 17 x 17 grid of (a, b), as {a, b, p1, p2}, and the bounds of p
+    /// over the samples with a margin of d/2 (the boundary may bulge a little between samples;
+    /// points outside are rejected by the inverse map).
+    std::vector<std::array<double, 4>>
+    sample_flat_face(const FlatFace &flat, const double d, double p_min[2], double p_max[2])
+    {
+      constexpr unsigned int n_samples = 17;
+      std::vector<std::array<double, 4>> samples; // a, b, p1, p2
+      p_min[0] = p_min[1] = 1e300;
+      p_max[0] = p_max[1] = -1e300;
+      for (unsigned int j = 0; j < n_samples; ++j)
+        for (unsigned int i = 0; i < n_samples; ++i)
+          {
+            const double a = double(i) / (n_samples - 1), b = double(j) / (n_samples - 1);
+            const auto p = flat.map(a, b);
+            samples.push_back({{a, b, p[0], p[1]}});
+            for (unsigned int k = 0; k < 2; ++k)
+              {
+                p_min[k] = std::min(p_min[k], p[k]);
+                p_max[k] = std::max(p_max[k], p[k]);
+              }
+          }
+      for (unsigned int k = 0; k < 2; ++k)
+        {
+          p_min[k] -= 0.5 * d;
+          p_max[k] += 0.5 * d;
+        }
+      return samples;
+    }
+
+    /**
+     * The (a, b) in [0,1]^2 with p(a, b) = @p target, by Newton's method from the nearest of
+     * @p samples (sample_flat_face()); false if it does not converge or the root lies outside the
+     * face.
+     */
+    bool invert_flat_face(const FlatFace &flat,
+                          const std::vector<std::array<double, 4>> &samples,
+                          const double target[2],
+                          const double d,
+                          double &a_out,
+                          double &b_out)
+    {
+      const auto nearest =
+        std::min_element(samples.begin(), samples.end(), [&](const auto &s, const auto &t) {
+          return std::hypot(s[2] - target[0], s[3] - target[1]) <
+                 std::hypot(t[2] - target[0], t[3] - target[1]);
+        });
+      double a = (*nearest)[0], b = (*nearest)[1];
+      bool converged = false;
+      for (unsigned int iteration = 0; iteration < 30; ++iteration)
+        {
+          const auto p    = flat.map(a, b);
+          const double r0 = p[0] - target[0], r1 = p[1] - target[1];
+          if (std::hypot(r0, r1) < 1e-10 * d)
+            {
+              converged = true;
+              break;
+            }
+          const auto D     = flat.gradient(a, b);
+          const double det = D[0] * D[3] - D[1] * D[2];
+          if (std::abs(det) < 1e-300)
+            break;
+          const double da = -(D[3] * r0 - D[1] * r1) / det, db = -(-D[2] * r0 + D[0] * r1) / det;
+          // Let the iterate leave [0,1]^2 a little (a root just outside is rejected below).
+          a = std::min(1.5, std::max(-0.5, a + std::max(-0.5, std::min(0.5, da))));
+          b = std::min(1.5, std::max(-0.5, b + std::max(-0.5, std::min(0.5, db))));
+        }
+      constexpr double eps = 1e-12;
+      if (!converged || a < -eps || a > 1 + eps || b < -eps || b > 1 + eps)
+        return false;
+      a_out = std::min(1.0, std::max(0.0, a));
+      b_out = std::min(1.0, std::max(0.0, b));
+      return true;
+    }
+
+    /// The seeds of chain @p c: the lattice points of pitch d on its start face laid flat, less
+    /// the duplicates of seeds already in @p seeds, added to it.
+    void seed_start_face(const MuscleMesh &mesh,
+                         const std::vector<std::vector<unsigned int>> &chains,
+                         const unsigned int c,
+                         const unsigned int reference_axis,
+                         const double d,
+                         SeedSet &seeds)
+    {
+      const Element &element  = mesh.elements[chains[c][0]];
+      const unsigned int face = start_face(element);
+      const auto n            = fibre_direction(element, face_to_cell(face, 0.5, 0.5));
+      const auto [e1, e2]     = lattice_axes(n, reference_axis);
+
+      const FlatFace flat(element, face, e1, e2);
+      // Sample the flat face to bound it and to start Newton from the nearest sample.
+      double p_min[2], p_max[2];
+      const auto samples = sample_flat_face(flat, d, p_min, p_max);
+      for (long long j = (long long)std::ceil(p_min[1] / d); j * d <= p_max[1]; ++j)
+        for (long long i = (long long)std::ceil(p_min[0] / d); i * d <= p_max[0]; ++i)
+          {
+            const double target[2] = {i * d, j * d};
+            double a = 0, b = 0;
+            if (!invert_flat_face(flat, samples, target, d, a, b))
+              continue;
+            const dealii::Point<3> x = map_to_physical(element, face_to_cell(face, a, b));
+            const auto direction     = fibre_direction(element, face_to_cell(face, a, b));
+            const auto inward        = -face_normal(element, face, a, b);
+            const Seed seed{c, a, b, x, direction, inward};
+            if (!seeds.is_duplicate(seed))
+              seeds.add(seed);
+          }
+    }
+
+    /// The fibre from @p seed through its chain @p chain, with grid points round(L/h) equal
+    /// arc-length intervals apart.
+    Fibre trace_fibre(const MuscleMesh &mesh,
+                      const std::vector<unsigned int> &chain,
+                      const Seed &seed,
+                      const double h)
+    {
+      // The fibre line through the chain: (a, b) carried across each face by the neighbour map.
+      std::vector<Segment> segments;
+      double a = seed.a, b = seed.b;
+      for (unsigned int s = 0; s < chain.size(); ++s)
+        {
+          const Element &element = mesh.elements[chain[s]];
+          segments.push_back(make_segment(element, chain[s], a, b));
+          if (s + 1 < chain.size())
+            {
+              const FaceNeighbour &across = mesh.neighbours[chain[s]][end_face(element)];
+              double a2 = across.swap ? b : a, b2 = across.swap ? a : b;
+              if (across.flip[0])
+                a2 = 1 - a2;
+              if (across.flip[1])
+                b2 = 1 - b2;
+              a = a2;
+              b = b2;
+            }
+        }
+      double total = 0;
+      for (const Segment &segment : segments)
+        total += segment.length();
+      const unsigned int n_intervals = std::max(1L, std::lround(total / h));
+      const auto point_at            = [&](double s) {
+        unsigned int g = 0;
+        while (g + 1 < segments.size() && s >= segments[g].length())
+          {
+            s -= segments[g].length();
+            ++g;
+          }
+        const Element &element = mesh.elements[segments[g].element];
+        const double t = parameter_at(element, segments[g], std::min(s, segments[g].length()));
+        const dealii::Point<3> xi = fibre_xi(element, segments[g].a, segments[g].b, t);
+        return FibrePoint{map_to_physical(element, xi), segments[g].element, xi};
+      };
+      Fibre fibre;
+      fibre.points.reserve(n_intervals + 1);
+      for (unsigned int i = 0; i <= n_intervals; ++i)
+        fibre.points.push_back(point_at(total * i / n_intervals));
+      fibre.arc_length        = total;
+      const FibrePoint middle = point_at(0.5 * total);
+      fibre.midpoint          = middle.x;
+      fibre.compartment       = mesh.elements[middle.element].compartment;
+      return fibre;
+    }
+  } // namespace
+
   FibreSet embed_fibres(const MuscleMesh &mesh, const EmbeddingOptions &options)
   {
     const double d = options.diameter;
@@ -411,143 +446,11 @@ namespace musculus::anatomy
       throw InputError("Anatomy: the fibre diameter and grid spacing must be positive");
     const auto chains = fibre_chains(mesh, options.max_kink_angle);
 
-    // One reference direction for all lattices: the coordinate axis least aligned with the fibres
-    // on average, so that neighbouring start faces get nearly the same lattice.
-    dealii::Tensor<1, 3> mean_abs;
-    for (const auto &chain : chains)
-      {
-        const Element &first = mesh.elements[chain[0]];
-        const auto n         = fibre_direction(first, face_to_cell(start_face(first), 0.5, 0.5));
-        for (unsigned int k = 0; k < 3; ++k)
-          mean_abs[k] += std::abs(n[k]);
-      }
-    unsigned int reference_axis = 0;
-    for (unsigned int k = 1; k < 3; ++k)
-      if (mean_abs[k] < mean_abs[reference_axis])
-        reference_axis = k;
-
-    // Seeds, with a hash grid of cell size d to drop near-duplicates across start faces.
-    std::vector<Seed> seeds;
-    std::map<std::array<long long, 3>, std::vector<unsigned int>> grid;
-    const auto cell_of = [&](const dealii::Point<3> &x) {
-      return std::array<long long, 3>{{(long long)std::floor(x[0] / d),
-                                       (long long)std::floor(x[1] / d),
-                                       (long long)std::floor(x[2] / d)}};
-    };
+    const unsigned int axis = reference_axis(mesh, chains);
+    SeedSet seeds(d);
     for (unsigned int c = 0; c < chains.size(); ++c)
-      {
-        const Element &element  = mesh.elements[chains[c][0]];
-        const unsigned int face = start_face(element);
-        const auto n            = fibre_direction(element, face_to_cell(face, 0.5, 0.5));
-        dealii::Tensor<1, 3> r;
-        r[reference_axis]       = 1;
-        dealii::Tensor<1, 3> e1 = r - (r * n) * n;
-        if (e1.norm() < 1e-3)
-          {
-            r                           = dealii::Tensor<1, 3>();
-            r[(reference_axis + 1) % 3] = 1;
-            e1                          = r - (r * n) * n;
-          }
-        e1 /= e1.norm();
-        const dealii::Tensor<1, 3> e2 = dealii::cross_product_3d(n, e1);
-
-        const FlatFace flat(element, face, e1, e2);
-        // Sample the flat face to bound it and to start Newton from the nearest sample.
-        constexpr unsigned int n_samples = 17;
-        std::vector<std::array<double, 4>> samples; // a, b, p1, p2
-        double p_min[2] = {1e300, 1e300}, p_max[2] = {-1e300, -1e300};
-        for (unsigned int j = 0; j < n_samples; ++j)
-          for (unsigned int i = 0; i < n_samples; ++i)
-            {
-              const double a = double(i) / (n_samples - 1), b = double(j) / (n_samples - 1);
-              const auto p = flat.map(a, b);
-              samples.push_back({{a, b, p[0], p[1]}});
-              for (unsigned int k = 0; k < 2; ++k)
-                {
-                  p_min[k] = std::min(p_min[k], p[k]);
-                  p_max[k] = std::max(p_max[k], p[k]);
-                }
-            }
-        // The boundary may bulge a little between samples: a margin of d/2 (points outside are
-        // rejected by the inverse map below).
-        for (unsigned int k = 0; k < 2; ++k)
-          {
-            p_min[k] -= 0.5 * d;
-            p_max[k] += 0.5 * d;
-          }
-        for (long long j = (long long)std::ceil(p_min[1] / d); j * d <= p_max[1]; ++j)
-          for (long long i = (long long)std::ceil(p_min[0] / d); i * d <= p_max[0]; ++i)
-            {
-              const double target[2] = {i * d, j * d};
-              const auto nearest =
-                std::min_element(samples.begin(), samples.end(), [&](const auto &s, const auto &t) {
-                  return std::hypot(s[2] - target[0], s[3] - target[1]) <
-                         std::hypot(t[2] - target[0], t[3] - target[1]);
-                });
-              double a = (*nearest)[0], b = (*nearest)[1];
-              bool converged = false;
-              for (unsigned int iteration = 0; iteration < 30; ++iteration)
-                {
-                  const auto p    = flat.map(a, b);
-                  const double r0 = p[0] - target[0], r1 = p[1] - target[1];
-                  if (std::hypot(r0, r1) < 1e-10 * d)
-                    {
-                      converged = true;
-                      break;
-                    }
-                  const auto D     = flat.gradient(a, b);
-                  const double det = D[0] * D[3] - D[1] * D[2];
-                  if (std::abs(det) < 1e-300)
-                    break;
-                  const double da = -(D[3] * r0 - D[1] * r1) / det,
-                               db = -(-D[2] * r0 + D[0] * r1) / det;
-                  // Let the iterate leave [0,1]^2 a little (a root just outside is rejected below).
-                  a = std::min(1.5, std::max(-0.5, a + std::max(-0.5, std::min(0.5, da))));
-                  b = std::min(1.5, std::max(-0.5, b + std::max(-0.5, std::min(0.5, db))));
-                }
-              constexpr double eps = 1e-12;
-              if (!converged || a < -eps || a > 1 + eps || b < -eps || b > 1 + eps)
-                continue;
-              a                        = std::min(1.0, std::max(0.0, a));
-              b                        = std::min(1.0, std::max(0.0, b));
-              const dealii::Point<3> x = map_to_physical(element, face_to_cell(face, a, b));
-              const auto direction     = fibre_direction(element, face_to_cell(face, a, b));
-              const auto inward        = -face_normal(element, face, a, b);
-              // Drop a seed that doubles one already placed on a neighbouring start face of the
-              // same side. Two start faces back to back (the two compartments of a bipennate
-              // muscle, which both start on the aponeurosis) give seeds at the same place whose
-              // fibres run into opposite sides: both are kept.
-              const auto home = cell_of(x);
-              bool duplicate  = false;
-              for (long long dx = -1; dx <= 1 && !duplicate; ++dx)
-                for (long long dy = -1; dy <= 1 && !duplicate; ++dy)
-                  for (long long dz = -1; dz <= 1 && !duplicate; ++dz)
-                    {
-                      const auto it = grid.find({{home[0] + dx, home[1] + dy, home[2] + dz}});
-                      if (it == grid.end())
-                        continue;
-                      for (const unsigned int other : it->second)
-                        {
-                          if (seeds[other].chain == c || seeds[other].direction * inward <= 0 ||
-                              direction * seeds[other].inward <= 0)
-                            continue;
-                          const dealii::Tensor<1, 3> delta = x - seeds[other].x;
-                          const double along               = delta * direction;
-                          if (delta.norm_square() - along * along < 0.25 * d * d &&
-                              std::abs(along) < 0.5 * d)
-                            {
-                              duplicate = true;
-                              break;
-                            }
-                        }
-                    }
-              if (duplicate)
-                continue;
-              grid[home].push_back(seeds.size());
-              seeds.push_back(Seed{c, a, b, x, direction, inward});
-            }
-      }
-    if (seeds.empty())
+      seed_start_face(mesh, chains, c, axis, d, seeds);
+    if (seeds.seeds.empty())
       {
         std::ostringstream message;
         message << "Anatomy/Fibre diameter: d = " << d << " mm is larger than the muscle of "
@@ -559,55 +462,9 @@ namespace musculus::anatomy
     FibreSet set;
     set.diameter = d;
     set.spacing  = h;
-    set.fibres.resize(seeds.size());
-    for (unsigned int k = 0; k < seeds.size(); ++k)
-      {
-        const Seed &seed  = seeds[k];
-        const auto &chain = chains[seed.chain];
-        // The fibre line through the chain: (a, b) carried across each face by the neighbour map.
-        std::vector<Segment> segments;
-        double a = seed.a, b = seed.b;
-        for (unsigned int s = 0; s < chain.size(); ++s)
-          {
-            const Element &element = mesh.elements[chain[s]];
-            segments.push_back(make_segment(element, chain[s], a, b));
-            if (s + 1 < chain.size())
-              {
-                const FaceNeighbour &across = mesh.neighbours[chain[s]][end_face(element)];
-                double a2 = across.swap ? b : a, b2 = across.swap ? a : b;
-                if (across.flip[0])
-                  a2 = 1 - a2;
-                if (across.flip[1])
-                  b2 = 1 - b2;
-                a = a2;
-                b = b2;
-              }
-          }
-        double total = 0;
-        for (const Segment &segment : segments)
-          total += segment.length();
-        const unsigned int n_intervals = std::max(1L, std::lround(total / h));
-        const auto point_at            = [&](double s) {
-          unsigned int g = 0;
-          while (g + 1 < segments.size() && s >= segments[g].length())
-            {
-              s -= segments[g].length();
-              ++g;
-            }
-          const Element &element = mesh.elements[segments[g].element];
-          const double t = parameter_at(element, segments[g], std::min(s, segments[g].length()));
-          const dealii::Point<3> xi = fibre_xi(element, segments[g].a, segments[g].b, t);
-          return FibrePoint{map_to_physical(element, xi), segments[g].element, xi};
-        };
-        Fibre &fibre = set.fibres[k];
-        fibre.points.reserve(n_intervals + 1);
-        for (unsigned int i = 0; i <= n_intervals; ++i)
-          fibre.points.push_back(point_at(total * i / n_intervals));
-        fibre.arc_length        = total;
-        const FibrePoint middle = point_at(0.5 * total);
-        fibre.midpoint          = middle.x;
-        fibre.compartment       = mesh.elements[middle.element].compartment;
-      }
+    set.fibres.resize(seeds.seeds.size());
+    for (unsigned int k = 0; k < seeds.seeds.size(); ++k)
+      set.fibres[k] = trace_fibre(mesh, chains[seeds.seeds[k].chain], seeds.seeds[k], h);
     return set;
   }
 } // namespace musculus::anatomy

@@ -21,82 +21,6 @@
 
 namespace musculus::anatomy
 {
-  MuscleMesh build_ta_template(const TemplateParameters &p)
-  {
-    const double alpha = p.pennation_angle * M_PI / 180;
-    const double t_max = p.fibre_length * std::sin(alpha);
-    const double L_a   = p.belly_length - p.end_thickness * p.fibre_length * std::cos(alpha);
-    if (!(L_a > 0))
-      throw InputError(
-        "Anatomy/Template: the belly length " + std::to_string(p.belly_length) +
-        " mm is shorter than the axial extent of the end fibres (End thickness x Fibre length x "
-        "cos(Pennation angle)); lengthen the belly or shorten the fibres");
-    const unsigned int nv = p.n_along_fibres, nu = p.n_across_width, ns = p.n_along_length;
-
-    const auto position =
-      [&](const unsigned int compartment, const double v, const double u, const double s) {
-        const double q     = 2 * s - 1;
-        const double t     = t_max * (1 - (1 - p.end_thickness) * q * q);
-        const double w     = p.width * (1 - (1 - p.end_width) * q * q);
-        const double sigma = compartment == 0 ? 1.0 : -1.0;
-        return dealii::Point<3>(-sigma * (u - 0.5) * w,
-                                sigma * v * t,
-                                s * L_a + v * t / std::tan(alpha));
-      };
-
-    MuscleMesh mesh;
-    mesh.source            = "built-in TA template";
-    mesh.compartment_names = {"superficial", "deep"};
-    mesh.attachment_names  = {{"distal", "proximal"}};
-    // Global node numbers by position, so that the two compartments share the aponeurosis nodes.
-    std::map<std::array<long long, 3>, unsigned int> node_numbers;
-    const double quantum = 1e-6 * std::min({p.width, t_max, L_a});
-    const auto number_of = [&](const dealii::Point<3> &x) {
-      const std::array<long long, 3> key{
-        {std::llround(x[0] / quantum), std::llround(x[1] / quantum), std::llround(x[2] / quantum)}};
-      return node_numbers.emplace(key, node_numbers.size() + 1).first->second;
-    };
-    for (unsigned int c = 0; c < 2; ++c)
-      for (unsigned int es = 0; es < ns; ++es)
-        for (unsigned int eu = 0; eu < nu; ++eu)
-          for (unsigned int ev = 0; ev < nv; ++ev)
-            {
-              Element element;
-              element.number      = mesh.elements.size() + 1;
-              element.compartment = c;
-              element.fibre       = FibreAxis{0, false};
-              for (unsigned int k = 0; k < 3; ++k)
-                for (unsigned int j = 0; j < 3; ++j)
-                  for (unsigned int i = 0; i < 3; ++i)
-                    {
-                      const dealii::Point<3> x                = position(c,
-                                                          (2 * ev + i) / (2.0 * nv),
-                                                          (2 * eu + j) / (2.0 * nu),
-                                                          (2 * es + k) / (2.0 * ns));
-                      element.nodes[i + 3 * j + 9 * k]        = x;
-                      element.node_numbers[i + 3 * j + 9 * k] = number_of(x);
-                    }
-              const unsigned int index = mesh.elements.size();
-              if (es == 0)
-                mesh.attachments[0].push_back(ElementFace{index, 4});
-              if (es == ns - 1)
-                mesh.attachments[1].push_back(ElementFace{index, 5});
-              // Force path (SPEC.md section 7): fibres run +xi1 from the aponeurosis (xi1 = 0 of
-              // the first element of a chain, the plane y = 0, shared by the two compartments: list
-              // it once, from the superficial side) to their origin on the outer surface (xi1 = 1
-              // of the last). The tendon forms from the aponeurosis at the distal end (z = 0).
-              if (ev == 0 && c == 0)
-                mesh.force_path.aponeurosis.push_back(ElementFace{index, 0});
-              if (ev == nv - 1)
-                mesh.force_path.origins.push_back(ElementFace{index, 1});
-              if (ev == 0 && c == 0 && es == 0)
-                mesh.force_path.insertion.push_back(ElementEdge{index, 0, 4});
-              mesh.elements.push_back(element);
-            }
-    finalize_mesh(mesh);
-    return mesh;
-  }
-
   std::array<unsigned int, 3> edge_node_indices(const unsigned int face,
                                                 const unsigned int other_face)
   {
@@ -376,98 +300,108 @@ namespace musculus::anatomy
     return path;
   }
 
-  void apply_anatomy_parameters(MuscleMesh &mesh,
-                                const AnatomyParameters &parameters,
-                                const FileAnatomy &file)
+  namespace
   {
-    const auto index_of = [&](const unsigned int number, const std::string &entry) {
+    /// The index of element @p number; InputError naming "Anatomy/" @p entry if the mesh lacks it.
+    unsigned int
+    index_of(const MuscleMesh &mesh, const unsigned int number, const std::string &entry)
+    {
       const unsigned int e = find_element_index(mesh, number);
       if (e == static_cast<unsigned int>(-1))
         throw InputError("Anatomy/" + entry + ": element " + std::to_string(number) +
                          " is not in the mesh " + mesh.source);
       return e;
-    };
-    const ForcePath from_file = mesh.force_path;
+    }
 
-    // Muscle elements and fibre directions: the parameters', unless they give none and the file
-    // has its own.
-    std::vector<bool> muscle(mesh.elements.size(), parameters.all_muscle);
-    if (!parameters.all_muscle || parameters.fibre_direction_given || !file.fibres)
-      {
-        for (const unsigned int number : parameters.muscle_elements)
-          muscle[index_of(number, "Muscle elements")] = true;
-        for (unsigned int e = 0; e < mesh.elements.size(); ++e)
-          mesh.elements[e].fibre = muscle[e] ? FibreAxis{parameters.fibre_direction.axis,
-                                                         parameters.fibre_direction.reversed}
-                                             : FibreAxis{-1, false};
-        for (const auto &[numbers, direction] : parameters.fibre_directions)
-          for (const unsigned int number : numbers)
-            {
-              const unsigned int e = index_of(number, "Fibre direction");
-              if (!muscle[e])
-                throw InputError("Anatomy/Fibre direction: element " + std::to_string(number) +
-                                 " is given a fibre direction but is not in 'Muscle elements'");
-              mesh.elements[e].fibre = FibreAxis{direction.axis, direction.reversed};
-            }
-      }
-    else
-      for (unsigned int e = 0; e < mesh.elements.size(); ++e)
-        muscle[e] = mesh.elements[e].fibre.is_muscle();
-
-    // Compartments: every muscle element in exactly one (the file's compartment: groups, already
-    // on the elements, unless the parameters give them).
-    if (parameters.compartments.empty() && !file.compartments)
-      {
-        mesh.compartment_names = {"muscle"};
-        for (Element &element : mesh.elements)
-          element.compartment = 0;
-      }
-    else if (!parameters.compartments.empty())
-      {
-        mesh.compartment_names.clear();
-        std::vector<int> compartment(mesh.elements.size(), -1);
-        for (const auto &[name, numbers] : parameters.compartments)
-          {
+    /// Muscle elements and fibre directions: the parameters', unless they give none and the file
+    /// has its own. Returns which elements are muscle.
+    std::vector<bool>
+    apply_fibres(MuscleMesh &mesh, const AnatomyParameters &parameters, const FileAnatomy &file)
+    {
+      std::vector<bool> muscle(mesh.elements.size(), parameters.all_muscle);
+      if (!parameters.all_muscle || parameters.fibre_direction_given || !file.fibres)
+        {
+          for (const unsigned int number : parameters.muscle_elements)
+            muscle[index_of(mesh, number, "Muscle elements")] = true;
+          for (unsigned int e = 0; e < mesh.elements.size(); ++e)
+            mesh.elements[e].fibre = muscle[e] ? FibreAxis{parameters.fibre_direction.axis,
+                                                           parameters.fibre_direction.reversed}
+                                               : FibreAxis{-1, false};
+          for (const auto &[numbers, direction] : parameters.fibre_directions)
             for (const unsigned int number : numbers)
               {
-                const unsigned int e = index_of(number, "Compartments");
-                if (compartment[e] >= 0)
-                  throw InputError("Anatomy/Compartments: element " + std::to_string(number) +
-                                   " is in two compartments ('" +
-                                   mesh.compartment_names[compartment[e]] + "' and '" + name +
-                                   "')");
-                compartment[e] = mesh.compartment_names.size();
+                const unsigned int e = index_of(mesh, number, "Fibre direction");
+                if (!muscle[e])
+                  throw InputError("Anatomy/Fibre direction: element " + std::to_string(number) +
+                                   " is given a fibre direction but is not in 'Muscle elements'");
+                mesh.elements[e].fibre = FibreAxis{direction.axis, direction.reversed};
               }
-            mesh.compartment_names.push_back(name);
-          }
+        }
+      else
         for (unsigned int e = 0; e < mesh.elements.size(); ++e)
-          {
-            if (compartment[e] < 0 && muscle[e])
-              throw InputError("Anatomy/Compartments: muscle element " +
-                               std::to_string(mesh.elements[e].number) + " is in no compartment");
-            // Passive elements outside every compartment keep compartment 0 (they carry no fibres).
-            mesh.elements[e].compartment = std::max(compartment[e], 0);
-          }
-      }
+          muscle[e] = mesh.elements[e].fibre.is_muscle();
+      return muscle;
+    }
 
-    // Neighbours are needed for automatic attachments: finalize once without attachments.
-    mesh.attachments = {};
-    mesh.force_path  = ForcePath();
-    finalize_mesh(mesh);
-    if (parameters.attachments.empty())
-      {
-        mesh.attachments      = detect_attachments(mesh,
-                                              parameters.attachment_tolerance,
-                                              parameters.attachment_max_angle);
-        mesh.attachment_names = {{"first end", "second end"}};
-      }
-    else
+    /// Compartments: every muscle element (@p muscle) in exactly one (the file's compartment:
+    /// groups, already on the elements, unless the parameters give them).
+    void apply_compartments(MuscleMesh &mesh,
+                            const AnatomyParameters &parameters,
+                            const FileAnatomy &file,
+                            const std::vector<bool> &muscle)
+    {
+      if (parameters.compartments.empty() && !file.compartments)
+        {
+          mesh.compartment_names = {"muscle"};
+          for (Element &element : mesh.elements)
+            element.compartment = 0;
+          return;
+        }
+      if (parameters.compartments.empty())
+        return;
+      mesh.compartment_names.clear();
+      std::vector<int> compartment(mesh.elements.size(), -1);
+      for (const auto &[name, numbers] : parameters.compartments)
+        {
+          for (const unsigned int number : numbers)
+            {
+              const unsigned int e = index_of(mesh, number, "Compartments");
+              if (compartment[e] >= 0)
+                throw InputError("Anatomy/Compartments: element " + std::to_string(number) +
+                                 " is in two compartments ('" +
+                                 mesh.compartment_names[compartment[e]] + "' and '" + name + "')");
+              compartment[e] = mesh.compartment_names.size();
+            }
+          mesh.compartment_names.push_back(name);
+        }
+      for (unsigned int e = 0; e < mesh.elements.size(); ++e)
+        {
+          if (compartment[e] < 0 && muscle[e])
+            throw InputError("Anatomy/Compartments: muscle element " +
+                             std::to_string(mesh.elements[e].number) + " is in no compartment");
+          // Passive elements outside every compartment keep compartment 0 (they carry no fibres).
+          mesh.elements[e].compartment = std::max(compartment[e], 0);
+        }
+    }
+
+    /// The two attachments: the parameters', else detected (SPEC.md section 1). Needs the
+    /// neighbours (a finalized mesh).
+    void apply_attachments(MuscleMesh &mesh, const AnatomyParameters &parameters)
+    {
+      if (parameters.attachments.empty())
+        {
+          mesh.attachments      = detect_attachments(mesh,
+                                                parameters.attachment_tolerance,
+                                                parameters.attachment_max_angle);
+          mesh.attachment_names = {{"first end", "second end"}};
+          return;
+        }
       for (unsigned int a = 0; a < 2; ++a)
         {
           mesh.attachment_names[a] = parameters.attachments[a].name;
           for (const auto &[number, face] : parameters.attachments[a].faces)
             {
-              const unsigned int e = index_of(number, "Attachments");
+              const unsigned int e = index_of(mesh, number, "Attachments");
               if (!mesh.neighbours[e][face].at_boundary())
                 throw InputError("Anatomy/Attachments: face " + std::to_string(face) +
                                  " of element " + std::to_string(number) +
@@ -475,64 +409,88 @@ namespace musculus::anatomy
               mesh.attachments[a].push_back(ElementFace{e, face});
             }
         }
+    }
 
-    // Force path (SPEC.md section 7): parameters, else the file's groups, else detection.
-    const std::string group = mesh.source + ": physical group ";
-    std::optional<ForcePath> detected;
-    const auto detection = [&]() -> const ForcePath & {
-      if (!detected)
-        detected = detect_force_path(mesh,
-                                     parameters.attachment_tolerance,
-                                     parameters.insertion_at_upper_end,
-                                     parameters.max_kink_angle);
-      return *detected;
-    };
-    ForcePath path;
-    bool aponeurosis_named = true;
-    if (!parameters.aponeurosis.empty())
-      {
-        path.aponeurosis = faces_of_entry(mesh, parameters.aponeurosis, "Aponeurosis");
-        check_touches_fibres(mesh, path.aponeurosis, "Anatomy/Aponeurosis");
-      }
-    else if (file.aponeurosis)
-      {
-        path.aponeurosis = unique_faces(mesh, from_file.aponeurosis);
-        check_touches_fibres(mesh, path.aponeurosis, group + "'aponeurosis'");
-      }
-    else
-      {
-        path.aponeurosis  = detection().aponeurosis;
-        aponeurosis_named = false;
-      }
+    /// Force path (SPEC.md section 7): the parameters', else the file's groups (@p from_file),
+    /// else detection.
+    ForcePath choose_force_path(const MuscleMesh &mesh,
+                                const AnatomyParameters &parameters,
+                                const FileAnatomy &file,
+                                const ForcePath &from_file)
+    {
+      const std::string group = mesh.source + ": physical group ";
+      std::optional<ForcePath> detected;
+      const auto detection = [&]() -> const ForcePath & {
+        if (!detected)
+          detected = detect_force_path(mesh,
+                                       parameters.attachment_tolerance,
+                                       parameters.insertion_at_upper_end,
+                                       parameters.max_kink_angle);
+        return *detected;
+      };
+      ForcePath path;
+      bool aponeurosis_named = true;
+      if (!parameters.aponeurosis.empty())
+        {
+          path.aponeurosis = faces_of_entry(mesh, parameters.aponeurosis, "Aponeurosis");
+          check_touches_fibres(mesh, path.aponeurosis, "Anatomy/Aponeurosis");
+        }
+      else if (file.aponeurosis)
+        {
+          path.aponeurosis = unique_faces(mesh, from_file.aponeurosis);
+          check_touches_fibres(mesh, path.aponeurosis, group + "'aponeurosis'");
+        }
+      else
+        {
+          path.aponeurosis  = detection().aponeurosis;
+          aponeurosis_named = false;
+        }
 
-    if (!parameters.origins.empty())
-      path.origins = faces_of_entry(mesh, parameters.origins, "Origins");
-    else if (file.origins)
-      path.origins = unique_faces(mesh, from_file.origins);
-    else
-      path.origins = detection().origins;
+      if (!parameters.origins.empty())
+        path.origins = faces_of_entry(mesh, parameters.origins, "Origins");
+      else if (file.origins)
+        path.origins = unique_faces(mesh, from_file.origins);
+      else
+        path.origins = detection().origins;
 
-    if (!parameters.insertion.empty())
-      {
-        std::vector<ElementEdge> edges;
-        for (const auto &[number, face, other_face] : parameters.insertion)
-          edges.push_back(ElementEdge{index_of(number, "Insertion"), face, other_face});
-        path.insertion =
-          insertion_on_aponeurosis(mesh, edges, path.aponeurosis, "Anatomy/Insertion");
-      }
-    else if (file.insertion)
-      path.insertion = insertion_on_aponeurosis(mesh,
-                                                from_file.insertion,
-                                                path.aponeurosis,
-                                                group + "'insertion'");
-    else if (aponeurosis_named)
-      path.insertion = detect_insertion(mesh,
-                                        path.aponeurosis,
-                                        parameters.attachment_tolerance,
-                                        parameters.insertion_at_upper_end);
-    else
-      path.insertion = detection().insertion;
-    mesh.force_path = path;
+      if (!parameters.insertion.empty())
+        {
+          std::vector<ElementEdge> edges;
+          for (const auto &[number, face, other_face] : parameters.insertion)
+            edges.push_back(ElementEdge{index_of(mesh, number, "Insertion"), face, other_face});
+          path.insertion =
+            insertion_on_aponeurosis(mesh, edges, path.aponeurosis, "Anatomy/Insertion");
+        }
+      else if (file.insertion)
+        path.insertion = insertion_on_aponeurosis(mesh,
+                                                  from_file.insertion,
+                                                  path.aponeurosis,
+                                                  group + "'insertion'");
+      else if (aponeurosis_named)
+        path.insertion = detect_insertion(mesh,
+                                          path.aponeurosis,
+                                          parameters.attachment_tolerance,
+                                          parameters.insertion_at_upper_end);
+      else
+        path.insertion = detection().insertion;
+      return path;
+    }
+  } // namespace
+
+  void apply_anatomy_parameters(MuscleMesh &mesh,
+                                const AnatomyParameters &parameters,
+                                const FileAnatomy &file)
+  {
+    const ForcePath from_file      = mesh.force_path;
+    const std::vector<bool> muscle = apply_fibres(mesh, parameters, file);
+    apply_compartments(mesh, parameters, file, muscle);
+
+    // Neighbours are needed for automatic attachments: finalize once without attachments.
+    mesh.attachments = {};
+    mesh.force_path  = ForcePath();
+    finalize_mesh(mesh);
+    apply_attachments(mesh, parameters);
+    mesh.force_path = choose_force_path(mesh, parameters, file, from_file);
     set_triangulation_ids(mesh);
   }
 

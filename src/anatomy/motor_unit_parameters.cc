@@ -1,6 +1,7 @@
 #include "anatomy/motor_unit_parameters.h"
 
 #include "io/input_error.h"
+#include "io/number_format.h"
 
 #include <deal.II/base/utilities.h>
 
@@ -22,44 +23,51 @@ namespace musculus::anatomy
         p[d] = dealii::Utilities::string_to_double(fields[d]);
       return p;
     }
+
+    /// The entry text of a size exponent, as "Size exponent" selects it.
+    std::string size_exponent_text(const SizeExponent exponent)
+    {
+      return exponent == SizeExponent::literal ? "(i-1)/m" : "(i-1)/(m-1)";
+    }
   } // namespace
 
   void MotorUnitParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
+    const MotorUnitParameters defaults{};
     prm.enter_subsection("Motor units");
     prm.declare_entry(
       "Number of motor units",
-      "30",
+      io::entry_text(defaults.n_motor_units),
       dealii::Patterns::Integer(1),
       "m, the number of motor units; at most the number of fibres. SPEC.md section 3.");
     prm.declare_entry("Fibre ratio",
-                      "10",
+                      io::entry_text(defaults.fibre_ratio),
                       dealii::Patterns::Double(1.0),
                       "f_ratio: fibres in the largest MU over fibres in the smallest (Eq. 1). "
                       "SPEC.md section 3.");
     prm.declare_entry(
       "Slow fibre fraction",
-      "0.7",
+      io::entry_text(defaults.slow_fraction),
       dealii::Patterns::Double(0.0, 1.0),
       "p_sf: fraction of slow-twitch fibres, in [0, 1]; the first MUs are slow until their "
       "fibres come nearest to this fraction (Eq. 2, as decided: a fraction, not a "
       "slow/fast ratio). 0.7 is the human tibialis anterior. SPEC.md section 3.");
     prm.declare_entry(
       "Omega",
-      "1",
+      io::entry_text(defaults.omega),
       dealii::Patterns::Double(0.0),
       "omega_t of Eq. 4 for both fibre types: the standard deviation of the distance of "
       "territory centres from their weighting centre is (2 omega / 3) times the range of "
       "midpoint distances. Dimensionless. SPEC.md section 3.");
     prm.declare_entry(
       "Phi",
-      "0.15",
+      io::entry_text(defaults.phi),
       dealii::Patterns::Double(0.0, 1.0),
       "phi of Eq. 6: fraction of the fibres within an MU's territory that belong to it; "
       "territory density rho = phi / d^2 fibres per mm^2. In (0, 1]. SPEC.md section 3.");
     prm.declare_entry(
       "Size exponent",
-      "(i-1)/(m-1)",
+      size_exponent_text(defaults.size_exponent),
       dealii::Patterns::Selection("(i-1)/(m-1)|(i-1)/m"),
       "Exponent of Eq. 1: '(i-1)/(m-1)' makes the largest MU exactly f_ratio times the "
       "smallest (musculus' decision); '(i-1)/m' is the original's literal form, giving "

@@ -1,16 +1,15 @@
 #include "anatomy/motor_units.h"
 
-#include "anatomy/random_seed.h"
-
 #include "io/csv.h"
 #include "io/input_error.h"
+#include "io/number_format.h"
+#include "random/seed.h"
 
 #include <deal.II/base/exceptions.h>
 
 #include <algorithm>
 #include <cmath>
 #include <numeric>
-#include <sstream>
 #include <string>
 
 namespace musculus::anatomy
@@ -57,13 +56,6 @@ namespace musculus::anatomy
 
   namespace
   {
-    std::string to_string(const double x)
-    {
-      std::ostringstream out;
-      out << x;
-      return out.str();
-    }
-
     /// Rounded sizes for a given f_1 (Eq. 1 rounding rules): nearest integer, >= 1, last =
     /// remainder.
     std::vector<unsigned int>
@@ -103,7 +95,7 @@ namespace musculus::anatomy
         " embedded fibres (each MU needs at least one fibre; use fewer MUs or a "
         "smaller fibre diameter)");
     if (!(fibre_ratio >= 1.0) || !std::isfinite(fibre_ratio))
-      throw InputError("parameter 'Motor units/Fibre ratio' = " + to_string(fibre_ratio) +
+      throw InputError("parameter 'Motor units/Fibre ratio' = " + io::format_number(fibre_ratio) +
                        ": expected a number >= 1");
 
     const unsigned int m = n_motor_units;
@@ -143,8 +135,8 @@ namespace musculus::anatomy
                                   const double slow_fraction)
   {
     if (!(slow_fraction >= 0.0 && slow_fraction <= 1.0))
-      throw InputError("parameter 'Motor units/Slow fibre fraction' = " + to_string(slow_fraction) +
-                       ": expected a fraction in [0, 1]");
+      throw InputError("parameter 'Motor units/Slow fibre fraction' = " +
+                       io::format_number(slow_fraction) + ": expected a fraction in [0, 1]");
     const double total = static_cast<double>(
       std::accumulate(sizes.begin(), sizes.end(), static_cast<unsigned long>(0)));
     unsigned int best        = 0;
@@ -203,127 +195,169 @@ namespace musculus::anatomy
     return total > 0 ? static_cast<double>(slow) / total : 0.0;
   }
 
+  namespace
+  {
+    /// InputError for a pool that cannot be built: d, phi or omega out of range, or no fibres.
+    void check_pool_inputs(const FibreSet &fibres, const MotorUnitParameters &parameters)
+    {
+      const double d = fibres.diameter;
+      if (!(d > 0.0))
+        throw InputError("fibre diameter d = " + io::format_number(d) +
+                         " mm: expected a positive number");
+      if (!(parameters.phi > 0.0 && parameters.phi <= 1.0))
+        throw InputError("parameter 'Motor units/Phi' = " + io::format_number(parameters.phi) +
+                         ": expected a fraction in (0, 1]");
+      if (!(parameters.omega >= 0.0) || !std::isfinite(parameters.omega))
+        throw InputError("parameter 'Motor units/Omega' = " + io::format_number(parameters.omega) +
+                         ": expected a number >= 0");
+      if (fibres.fibres.empty())
+        throw InputError("no fibres to group into motor units (the geometry gave no fibres at "
+                         "fibre diameter " +
+                         io::format_number(d) + " mm)");
+    }
+
+    /// Eq. 3: d_{k,t}, the distance of every midpoint from the weighting centre of type t (0
+    /// slow, 1 fast; none if the type has no centre), and Eq. 4: sigma_t from their range.
+    struct CentreDistances
+    {
+      std::optional<dealii::Point<3>> centre_of[2];
+      std::vector<double> distance[2];
+      double min_distance[2] = {0, 0}, sigma[2] = {0, 0};
+
+      CentreDistances(const FibreSet &fibres, const WeightingCentres &centres, const double omega)
+          : centre_of{centres.slow, centres.fast}
+      {
+        const unsigned int n = fibres.fibres.size();
+        for (unsigned int t = 0; t < 2; ++t)
+          if (centre_of[t])
+            {
+              distance[t].resize(n);
+              for (unsigned int k = 0; k < n; ++k)
+                distance[t][k] = fibres.fibres[k].midpoint.distance(*centre_of[t]);
+              const auto [lo, hi] = std::minmax_element(distance[t].begin(), distance[t].end());
+              min_distance[t]     = *lo;
+              sigma[t]            = 2.0 * omega / 3.0 * (*hi - *lo);
+            }
+      }
+    };
+
+    /// Eqs. 4-5: the type, size and territory centre of MUs 1 to m, drawn from @p rng.
+    void place_territory_centres(MotorUnitPool &pool,
+                                 const FibreSet &fibres,
+                                 const CentreDistances &centres,
+                                 const unsigned int m,
+                                 RandomGenerator &rng)
+    {
+      const unsigned int n = fibres.fibres.size();
+      const double d       = fibres.diameter;
+      pool.motor_units.resize(m);
+      std::vector<unsigned int> candidates;
+      for (unsigned int i = 0; i < m; ++i)
+        {
+          MotorUnit &mu    = pool.motor_units[i];
+          mu.type          = i < pool.n_slow ? FibreType::slow : FibreType::fast;
+          mu.n_fibres      = pool.sizes.rounded[i];
+          const unsigned t = mu.type == FibreType::slow ? 0 : 1;
+          if (!centres.centre_of[t])
+            mu.centre_fibre = uniform_index(rng, n);
+          else
+            {
+              const std::vector<double> &distance = centres.distance[t];
+              const double X                      = centres.sigma[t] * standard_normal(rng);
+              mu.target_distance                  = centres.min_distance[t] + std::abs(X);
+              unsigned int nearest                = 0;
+              for (unsigned int k = 1; k < n; ++k)
+                if (std::abs(distance[k] - mu.target_distance) <
+                    std::abs(distance[nearest] - mu.target_distance))
+                  nearest = k;
+              // The tie band: midpoints at about the same distance (within half a fibre diameter)
+              // are equally good centres; choosing among them spreads territories around W^t.
+              candidates.clear();
+              for (unsigned int k = 0; k < n; ++k)
+                if (std::abs(distance[k] - distance[nearest]) <= 0.5 * d)
+                  candidates.push_back(k);
+              mu.centre_fibre = candidates[uniform_index(rng, candidates.size())];
+            }
+          mu.territory_centre = fibres.fibres[mu.centre_fibre].midpoint;
+        }
+    }
+
+    /// Eqs. 6-7: territories of density phi / d^2 and the assignment of fibres, smallest MU
+    /// first, drawn from @p rng.
+    void assign_territories(MotorUnitPool &pool,
+                            const FibreSet &fibres,
+                            const double phi,
+                            RandomGenerator &rng)
+    {
+      const unsigned int n = fibres.fibres.size();
+      const double d       = fibres.diameter;
+      const double rho     = phi / (d * d);
+      std::vector<bool> taken(n, false);
+      std::vector<std::pair<double, unsigned>> by_distance;
+      std::vector<unsigned int> candidates;
+      pool.motor_unit_of_fibre.assign(n, static_cast<unsigned int>(-1));
+      for (unsigned int i = 0; i < pool.motor_units.size(); ++i)
+        {
+          MotorUnit &mu = pool.motor_units[i];
+          by_distance.clear();
+          for (unsigned int k = 0; k < n; ++k)
+            if (!taken[k])
+              by_distance.emplace_back(fibres.fibres[k].midpoint.distance(mu.territory_centre), k);
+          std::sort(by_distance.begin(), by_distance.end());
+          const auto n_within = [&by_distance](const double radius) {
+            return static_cast<unsigned int>(
+              std::upper_bound(by_distance.begin(),
+                               by_distance.end(),
+                               std::make_pair(radius, static_cast<unsigned>(-1))) -
+              by_distance.begin());
+          };
+          mu.initial_radius       = std::sqrt(mu.n_fibres / (rho * M_PI));
+          mu.radius               = mu.initial_radius;
+          mu.n_candidates_initial = n_within(mu.radius);
+          // The sizes sum to the fibre count, so at least f_i fibres remain and the loop ends.
+          while (n_within(mu.radius) < mu.n_fibres)
+            {
+              mu.radius *= 1.05;
+              ++mu.n_growth_steps;
+            }
+          candidates.clear();
+          for (unsigned int j = 0; j < n_within(mu.radius); ++j)
+            candidates.push_back(by_distance[j].second);
+          // Index order, so that the draw does not depend on how ties in distance were sorted.
+          std::sort(candidates.begin(), candidates.end());
+          for (unsigned int j = 0; j < mu.n_fibres; ++j)
+            std::swap(candidates[j], candidates[j + uniform_index(rng, candidates.size() - j)]);
+          mu.fibres.assign(candidates.begin(), candidates.begin() + mu.n_fibres);
+          std::sort(mu.fibres.begin(), mu.fibres.end());
+          for (const unsigned int k : mu.fibres)
+            {
+              taken[k]                    = true;
+              pool.motor_unit_of_fibre[k] = i;
+            }
+        }
+    }
+  } // namespace
+
   MotorUnitPool build_motor_unit_pool(const FibreSet &fibres,
                                       const MotorUnitParameters &parameters,
                                       const CompartmentRoles &roles,
                                       RandomGenerator &rng)
   {
+    check_pool_inputs(fibres, parameters);
     const unsigned int n = fibres.fibres.size();
-    const double d       = fibres.diameter;
-    if (!(d > 0.0))
-      throw InputError("fibre diameter d = " + to_string(d) + " mm: expected a positive number");
-    if (!(parameters.phi > 0.0 && parameters.phi <= 1.0))
-      throw InputError("parameter 'Motor units/Phi' = " + to_string(parameters.phi) +
-                       ": expected a fraction in (0, 1]");
-    if (!(parameters.omega >= 0.0) || !std::isfinite(parameters.omega))
-      throw InputError("parameter 'Motor units/Omega' = " + to_string(parameters.omega) +
-                       ": expected a number >= 0");
-    if (n == 0)
-      throw InputError("no fibres to group into motor units (the geometry gave no fibres at "
-                       "fibre diameter " +
-                       to_string(d) + " mm)");
-
     MotorUnitPool pool;
-    pool.sizes           = motor_unit_sizes(n,
+    pool.sizes   = motor_unit_sizes(n,
                                   parameters.n_motor_units,
                                   parameters.fibre_ratio,
                                   parameters.size_exponent);
-    pool.n_slow          = n_slow_motor_units(pool.sizes.rounded, parameters.slow_fraction);
-    pool.centres         = weighting_centres(fibres, parameters, roles);
-    const unsigned int m = parameters.n_motor_units;
+    pool.n_slow  = n_slow_motor_units(pool.sizes.rounded, parameters.slow_fraction);
+    pool.centres = weighting_centres(fibres, parameters, roles);
 
-    // Eq. 3: d_{k,t} for every midpoint; Eq. 4: sigma_t from their range.
-    std::vector<double> distance[2];
-    double min_distance[2] = {0, 0}, sigma[2] = {0, 0};
-    const std::optional<dealii::Point<3>> centre_of[2] = {pool.centres.slow, pool.centres.fast};
-    for (unsigned int t = 0; t < 2; ++t)
-      if (centre_of[t])
-        {
-          distance[t].resize(n);
-          for (unsigned int k = 0; k < n; ++k)
-            distance[t][k] = fibres.fibres[k].midpoint.distance(*centre_of[t]);
-          const auto [lo, hi] = std::minmax_element(distance[t].begin(), distance[t].end());
-          min_distance[t]     = *lo;
-          sigma[t]            = 2.0 * parameters.omega / 3.0 * (*hi - *lo);
-        }
-    pool.sigma_slow = sigma[0];
-    pool.sigma_fast = sigma[1];
-
-    // Eqs. 4-5: territory centres, MU 1 to m.
-    pool.motor_units.resize(m);
-    std::vector<unsigned int> candidates;
-    for (unsigned int i = 0; i < m; ++i)
-      {
-        MotorUnit &mu    = pool.motor_units[i];
-        mu.type          = i < pool.n_slow ? FibreType::slow : FibreType::fast;
-        mu.n_fibres      = pool.sizes.rounded[i];
-        const unsigned t = mu.type == FibreType::slow ? 0 : 1;
-        if (!centre_of[t])
-          mu.centre_fibre = uniform_index(rng, n);
-        else
-          {
-            const double X       = sigma[t] * standard_normal(rng);
-            mu.target_distance   = min_distance[t] + std::abs(X);
-            unsigned int nearest = 0;
-            for (unsigned int k = 1; k < n; ++k)
-              if (std::abs(distance[t][k] - mu.target_distance) <
-                  std::abs(distance[t][nearest] - mu.target_distance))
-                nearest = k;
-            // The tie band: midpoints at about the same distance (within half a fibre diameter) are
-            // equally good centres; choosing among them spreads territories around W^t.
-            candidates.clear();
-            for (unsigned int k = 0; k < n; ++k)
-              if (std::abs(distance[t][k] - distance[t][nearest]) <= 0.5 * d)
-                candidates.push_back(k);
-            mu.centre_fibre = candidates[uniform_index(rng, candidates.size())];
-          }
-        mu.territory_centre = fibres.fibres[mu.centre_fibre].midpoint;
-      }
-
-    // Eqs. 6-7: territories and assignment, smallest MU first.
-    const double rho = parameters.phi / (d * d);
-    std::vector<bool> taken(n, false);
-    std::vector<std::pair<double, unsigned>> by_distance;
-    pool.motor_unit_of_fibre.assign(n, static_cast<unsigned int>(-1));
-    for (unsigned int i = 0; i < m; ++i)
-      {
-        MotorUnit &mu = pool.motor_units[i];
-        by_distance.clear();
-        for (unsigned int k = 0; k < n; ++k)
-          if (!taken[k])
-            by_distance.emplace_back(fibres.fibres[k].midpoint.distance(mu.territory_centre), k);
-        std::sort(by_distance.begin(), by_distance.end());
-        const auto n_within = [&by_distance](const double radius) {
-          return static_cast<unsigned int>(
-            std::upper_bound(by_distance.begin(),
-                             by_distance.end(),
-                             std::make_pair(radius, static_cast<unsigned>(-1))) -
-            by_distance.begin());
-        };
-        mu.initial_radius       = std::sqrt(mu.n_fibres / (rho * M_PI));
-        mu.radius               = mu.initial_radius;
-        mu.n_candidates_initial = n_within(mu.radius);
-        // The sizes sum to the fibre count, so at least f_i fibres remain and the loop ends.
-        while (n_within(mu.radius) < mu.n_fibres)
-          {
-            mu.radius *= 1.05;
-            ++mu.n_growth_steps;
-          }
-        candidates.clear();
-        for (unsigned int j = 0; j < n_within(mu.radius); ++j)
-          candidates.push_back(by_distance[j].second);
-        // Index order, so that the draw does not depend on how ties in distance were sorted.
-        std::sort(candidates.begin(), candidates.end());
-        for (unsigned int j = 0; j < mu.n_fibres; ++j)
-          std::swap(candidates[j], candidates[j + uniform_index(rng, candidates.size() - j)]);
-        mu.fibres.assign(candidates.begin(), candidates.begin() + mu.n_fibres);
-        std::sort(mu.fibres.begin(), mu.fibres.end());
-        for (const unsigned int k : mu.fibres)
-          {
-            taken[k]                    = true;
-            pool.motor_unit_of_fibre[k] = i;
-          }
-      }
+    const CentreDistances centres(fibres, pool.centres, parameters.omega);
+    pool.sigma_slow = centres.sigma[0];
+    pool.sigma_fast = centres.sigma[1];
+    place_territory_centres(pool, fibres, centres, parameters.n_motor_units, rng);
+    assign_territories(pool, fibres, parameters.phi, rng);
     return pool;
   }
 
@@ -332,7 +366,7 @@ namespace musculus::anatomy
                                       const CompartmentRoles &roles,
                                       const std::uint64_t seed)
   {
-    RandomGenerator rng(derived_seed(seed, RandomPurpose::motor_unit_pool, 0));
+    RandomGenerator rng(random::derived_seed(seed, random::RandomPurpose::motor_unit_pool, 0));
     return build_motor_unit_pool(fibres, parameters, roles, rng);
   }
 

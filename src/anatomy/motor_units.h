@@ -163,7 +163,7 @@ namespace musculus::anatomy
 
   /**
    * As above with a generator seeded by derived_seed(@p seed, RandomPurpose::motor_unit_pool, 0)
-   * (anatomy/random_seed.h), @p seed being "General/Random seed": the pool's own stream, apart from
+   * (random/seed.h), @p seed being "General/Random seed": the pool's own stream, apart from
    * the firing variability's.
    */
   MotorUnitPool build_motor_unit_pool(const FibreSet &fibres,

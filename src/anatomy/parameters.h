@@ -57,12 +57,12 @@ namespace musculus::anatomy
    */
   struct AnatomyParameters
   {
-    /// Mesh file (.ipnode/.ipelem or .msh), or "template" (or empty) for the built-in template.
-    /// The parameter entry's default is default_mesh_file, the shipped Visible Human TA (SPEC.md
-    /// section 10); a default-constructed struct (library callers, tests) has the template.
-    std::string mesh_file;
     /// The value of "Mesh file" that selects the shipped TA mesh (looked up in data/).
     static constexpr const char *default_mesh_file = "tibialis_anterior.msh";
+    /// Mesh file (.ipnode/.ipelem or .msh), or "template" (or empty) for the built-in template.
+    /// The default is default_mesh_file, the shipped Visible Human TA (SPEC.md section 10), as
+    /// for `musculus run` without a parameter file; set "template" for the built-in template.
+    std::string mesh_file = default_mesh_file;
     /// True if @p file selects the built-in template ("template" or empty).
     static bool is_template(const std::string &file);
     /// A given fibre set (.exgrid) with its MUs and types; empty: embedding and MU pool.

@@ -51,71 +51,102 @@ namespace musculus::app
       return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     }
 
-    void run_motor_units(const MotorUnitsOptions &options)
+    /// The anatomy of a run: geometry, fibres, compartment roles and the motor-unit pool.
+    struct Anatomy
     {
-      using clock             = std::chrono::steady_clock;
-      const AllParameters all = options.parameters.read();
-      io::create_directories(options.output_dir);
-      const std::string dir = options.output_dir + "/";
-      nlohmann::json wall_time;
+      anatomy::MuscleMesh mesh;
+      anatomy::FibreSet fibres;
+      anatomy::CompartmentRoles roles;
+      anatomy::MotorUnitPool pool;
+    };
 
-      auto start               = clock::now();
-      anatomy::MuscleMesh mesh = anatomy::build_muscle_mesh(all.anatomy, options.mesh_file);
-      wall_time["geometry_s"]  = seconds_since(start);
+    /// Builds the anatomy of @p all, the wall time of each stage in @p wall_time.
+    Anatomy build_anatomy(const MotorUnitsOptions &options,
+                          const AllParameters &all,
+                          nlohmann::json &wall_time)
+    {
+      using clock = std::chrono::steady_clock;
+      Anatomy a;
+      auto start              = clock::now();
+      a.mesh                  = anatomy::build_muscle_mesh(all.anatomy, options.mesh_file);
+      wall_time["geometry_s"] = seconds_since(start);
 
-      start = clock::now();
-      anatomy::FibreSet fibres =
-        anatomy::embed_fibres(mesh, anatomy::EmbeddingOptions(all.anatomy));
+      start                 = clock::now();
+      a.fibres              = anatomy::embed_fibres(a.mesh, anatomy::EmbeddingOptions(all.anatomy));
       wall_time["fibres_s"] = seconds_since(start);
 
-      start                                 = clock::now();
-      const anatomy::CompartmentRoles roles = anatomy::compartment_roles(mesh);
-      const anatomy::MotorUnitPool pool =
-        anatomy::build_motor_unit_pool(fibres, all.motor_units, roles, all.general.random_seed);
-      anatomy::assign_motor_units(pool, fibres);
+      start   = clock::now();
+      a.roles = anatomy::compartment_roles(a.mesh);
+      a.pool =
+        anatomy::build_motor_unit_pool(a.fibres, all.motor_units, a.roles, all.general.random_seed);
+      anatomy::assign_motor_units(a.pool, a.fibres);
       wall_time["motor_units_s"] = seconds_since(start);
+      return a;
+    }
 
-      start = clock::now();
-      anatomy::write_fibre_table(dir + "fibres.csv", fibres);
-      anatomy::write_motor_unit_table(dir + "motor_units.csv", pool);
+    /// fibres.csv, motor_units.csv, plot_fibres.csv, mesh.vtu and fibres.vtp in @p dir.
+    void write_tables(const MotorUnitsOptions &options, const Anatomy &a, const std::string &dir)
+    {
+      anatomy::write_fibre_table(dir + "fibres.csv", a.fibres);
+      anatomy::write_motor_unit_table(dir + "motor_units.csv", a.pool);
       // About one point per mm is plenty for a figure.
       anatomy::write_fibre_points_table(dir + "plot_fibres.csv",
-                                        fibres,
+                                        a.fibres,
                                         options.plotted,
-                                        std::max(1.0, std::round(1.0 / fibres.spacing)));
-      anatomy::write_mesh_vtu(mesh, dir + "mesh.vtu");
+                                        std::max(1.0, std::round(1.0 / a.fibres.spacing)));
+      anatomy::write_mesh_vtu(a.mesh, dir + "mesh.vtu");
       // Every point at h = 0.0625 mm would make the file large for nothing: about 0.5 mm apart.
-      anatomy::write_fibres_vtp(fibres,
+      anatomy::write_fibres_vtp(a.fibres,
                                 dir + "fibres.vtp",
-                                std::max(1.0, std::round(0.5 / fibres.spacing)));
+                                std::max(1.0, std::round(0.5 / a.fibres.spacing)));
+    }
 
+    /// Counts and fibre lengths for the summary.
+    struct AnatomyCounts
+    {
       unsigned long n_points = 0;
       double min_length = 1e300, max_length = 0, sum_length = 0;
-      for (const auto &f : fibres.fibres)
-        {
-          n_points += f.points.size();
-          min_length = std::min(min_length, f.arc_length);
-          max_length = std::max(max_length, f.arc_length);
-          sum_length += f.arc_length;
-        }
       unsigned int n_muscle_elements = 0;
-      for (const auto &e : mesh.elements)
-        n_muscle_elements += e.fibre.is_muscle();
-      std::vector<unsigned int> fibres_per_compartment(mesh.compartment_names.size() + 1, 0);
-      for (const auto &f : fibres.fibres)
-        if (f.compartment < fibres_per_compartment.size())
-          ++fibres_per_compartment[f.compartment];
+      std::vector<unsigned int> fibres_per_compartment;
       unsigned int n_grown = 0;
-      for (const auto &mu : pool.motor_units)
-        n_grown += mu.grew();
 
+      explicit AnatomyCounts(const Anatomy &a)
+          : fibres_per_compartment(a.mesh.compartment_names.size() + 1, 0)
+      {
+        for (const auto &f : a.fibres.fibres)
+          {
+            n_points += f.points.size();
+            min_length = std::min(min_length, f.arc_length);
+            max_length = std::max(max_length, f.arc_length);
+            sum_length += f.arc_length;
+          }
+        for (const auto &e : a.mesh.elements)
+          n_muscle_elements += e.fibre.is_muscle();
+        for (const auto &f : a.fibres.fibres)
+          if (f.compartment < fibres_per_compartment.size())
+            ++fibres_per_compartment[f.compartment];
+        for (const auto &mu : a.pool.motor_units)
+          n_grown += mu.grew();
+      }
+    };
+
+    /// summary.json without the wall times.
+    nlohmann::json summary_of(const MotorUnitsOptions &options,
+                              const AllParameters &all,
+                              const Anatomy &a,
+                              const AnatomyCounts &counts)
+    {
+      const auto &mesh   = a.mesh;
+      const auto &fibres = a.fibres;
+      const auto &roles  = a.roles;
+      const auto &pool   = a.pool;
       nlohmann::json summary;
       summary["parameter_file"]    = options.parameters.filename;
       summary["mesh_source"]       = mesh.source;
       summary["mesh_volume_mm3"]   = anatomy::mesh_volume(mesh);
       summary["muscle_volume_mm3"] = anatomy::mesh_volume(mesh, 3, true);
       summary["n_elements"]        = mesh.elements.size();
-      summary["n_muscle_elements"] = n_muscle_elements;
+      summary["n_muscle_elements"] = counts.n_muscle_elements;
       summary["compartments"]      = mesh.compartment_names;
       summary["deep_compartment"]  = roles.deep ? nlohmann::json(*roles.deep) : nlohmann::json();
       summary["superficial_compartment"] =
@@ -123,12 +154,12 @@ namespace musculus::app
       summary["fibre_diameter_mm"]        = fibres.diameter;
       summary["grid_spacing_mm"]          = fibres.spacing;
       summary["n_fibres"]                 = fibres.fibres.size();
-      summary["n_fibres_per_compartment"] = fibres_per_compartment;
-      summary["n_fibre_points"]           = n_points;
+      summary["n_fibres_per_compartment"] = counts.fibres_per_compartment;
+      summary["n_fibre_points"]           = counts.n_points;
       summary["fibre_length_mm"]          = {
-                 {"min", fibres.fibres.empty() ? 0.0 : min_length},
-                 {"mean", fibres.fibres.empty() ? 0.0 : sum_length / fibres.fibres.size()},
-                 {"max", max_length}};
+                 {"min", fibres.fibres.empty() ? 0.0 : counts.min_length},
+                 {"mean", fibres.fibres.empty() ? 0.0 : counts.sum_length / fibres.fibres.size()},
+                 {"max", counts.max_length}};
       summary["random_seed"]                   = all.general.random_seed;
       summary["n_motor_units"]                 = pool.motor_units.size();
       summary["n_slow_motor_units"]            = pool.n_slow;
@@ -144,41 +175,62 @@ namespace musculus::app
       summary["fast_weighting_centre_mm"] = point_or_null(pool.centres.fast);
       summary["sigma_slow_mm"]            = pool.sigma_slow;
       summary["sigma_fast_mm"]            = pool.sigma_fast;
-      summary["n_grown_territories"]      = n_grown;
+      summary["n_grown_territories"]      = counts.n_grown;
+      return summary;
+    }
 
-      bool plotted = false;
-      if (!options.no_plot)
-        {
-          std::ostringstream list;
-          for (unsigned int i = 0; i < options.plotted.size(); ++i)
-            list << (i ? "," : "") << options.plotted[i];
-          const std::string command =
-            io::plotting_python() + " " +
-            io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_motor_units.py") + " " +
-            io::shell_quote(options.output_dir) + " " + io::shell_quote(dir + "motor_units.png") +
-            " --motor-units " + list.str() + " > /dev/null";
-          plotted = std::system(command.c_str()) == 0;
-          if (!plotted)
-            std::cerr << "musculus motor-units: warning: motor_units.png was not written ("
-                      << command << " failed); the other files are complete" << std::endl;
-        }
-      wall_time["output_s"] = seconds_since(start);
-      summary["wall_time"]  = wall_time;
+    /// Draws motor_units.png by tools/plot_motor_units.py unless --no-plot; false if not drawn.
+    bool draw_figure(const MotorUnitsOptions &options, const std::string &dir)
+    {
+      if (options.no_plot)
+        return false;
+      std::ostringstream list;
+      for (unsigned int i = 0; i < options.plotted.size(); ++i)
+        list << (i ? "," : "") << options.plotted[i];
+      const std::string command =
+        io::plotting_python() + " " +
+        io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_motor_units.py") + " " +
+        io::shell_quote(options.output_dir) + " " + io::shell_quote(dir + "motor_units.png") +
+        " --motor-units " + list.str() + " > /dev/null";
+      const bool plotted = std::system(command.c_str()) == 0;
+      if (!plotted)
+        std::cerr << "musculus motor-units: warning: motor_units.png was not written (" << command
+                  << " failed); the other files are complete" << std::endl;
+      return plotted;
+    }
+
+    void run_motor_units(const MotorUnitsOptions &options)
+    {
+      using clock             = std::chrono::steady_clock;
+      const AllParameters all = options.parameters.read();
+      io::create_directories(options.output_dir);
+      const std::string dir = options.output_dir + "/";
+      nlohmann::json wall_time;
+
+      const Anatomy a  = build_anatomy(options, all, wall_time);
+      const auto start = clock::now();
+      write_tables(options, a, dir);
+      const AnatomyCounts counts(a);
+      nlohmann::json summary = summary_of(options, all, a, counts);
+      const bool plotted     = draw_figure(options, dir);
+      wall_time["output_s"]  = seconds_since(start);
+      summary["wall_time"]   = wall_time;
 
       io::AtomicFile json(dir + "summary.json");
       json.stream() << summary.dump(2) << '\n';
       json.commit();
 
-      std::cout << "musculus motor-units: " << mesh.source << ": " << mesh.elements.size()
-                << " elements (" << n_muscle_elements << " muscle), volume "
-                << summary["mesh_volume_mm3"].get<double>() << " mm^3\n  " << fibres.fibres.size()
-                << " fibres at d = " << fibres.diameter << " mm, " << n_points << " grid points\n  "
-                << pool.motor_units.size() << " motor units (" << pool.n_slow
-                << " slow, slow fibre fraction " << pool.slow_fibre_fraction() << "), sizes";
-      for (const unsigned int f : pool.sizes.rounded)
+      std::cout << "musculus motor-units: " << a.mesh.source << ": " << a.mesh.elements.size()
+                << " elements (" << counts.n_muscle_elements << " muscle), volume "
+                << summary["mesh_volume_mm3"].get<double>() << " mm^3\n  " << a.fibres.fibres.size()
+                << " fibres at d = " << a.fibres.diameter << " mm, " << counts.n_points
+                << " grid points\n  " << a.pool.motor_units.size() << " motor units ("
+                << a.pool.n_slow << " slow, slow fibre fraction " << a.pool.slow_fibre_fraction()
+                << "), sizes";
+      for (const unsigned int f : a.pool.sizes.rounded)
         std::cout << ' ' << f;
       std::cout
-        << "\n  " << n_grown << " territories grew\n  wrote " << dir
+        << "\n  " << counts.n_grown << " territories grew\n  wrote " << dir
         << "{fibres.csv, motor_units.csv, plot_fibres.csv, summary.json, mesh.vtu, fibres.vtp"
         << (plotted ? ", motor_units.png" : "") << "}" << std::endl;
     }

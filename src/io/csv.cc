@@ -74,6 +74,13 @@ namespace musculus::io
                      "' (its header is: " + have + ")");
   }
 
+  std::string CsvTable::where(const std::size_t row) const
+  {
+    if (row < line_numbers.size())
+      return "file '" + filename + "', line " + std::to_string(line_numbers[row]);
+    return "'" + filename + "', row " + std::to_string(row + 1);
+  }
+
   CsvTable read_csv(const std::string &filename, const std::vector<std::string> &required_columns)
   {
     std::ifstream in(filename);
@@ -119,6 +126,7 @@ namespace musculus::io
             row.push_back(v);
           }
         table.rows.push_back(std::move(row));
+        table.line_numbers.push_back(line_number);
       }
     if (table.columns.empty())
       throw InputError("CSV file '" + filename + "' is empty (expected a header line)");

@@ -32,9 +32,16 @@ namespace musculus::io
     std::string filename;
     std::vector<std::string> columns;
     std::vector<std::vector<double>> rows;
+    /// The line (1-based) of the file that each row was read from: rows[k] is on line
+    /// line_numbers[k]. Empty for a table not read from a file.
+    std::vector<unsigned int> line_numbers;
 
     /// Index of a column by name; throws InputError naming the file and the columns it has.
     std::size_t column(const std::string &name) const;
+
+    /// Where row @p row (0-based) came from, for messages: "file 'F', line L", or "'F', row K"
+    /// (1-based) if its line is unknown.
+    std::string where(std::size_t row) const;
   };
 
   /**

@@ -7,4 +7,4 @@ add_library(musculus_recruitment STATIC
 )
 add_library(musculus::recruitment ALIAS musculus_recruitment)
 musculus_setup_target(musculus_recruitment)
-target_link_libraries(musculus_recruitment musculus::io OpenMP::OpenMP_CXX)
+target_link_libraries(musculus_recruitment musculus::io musculus::random OpenMP::OpenMP_CXX)

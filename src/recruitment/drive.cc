@@ -2,69 +2,27 @@
 
 #include "io/csv.h"
 #include "io/input_error.h"
-#include "recruitment/csv_lines.h"
+#include "io/number_format.h"
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace musculus::recruitment
 {
-  namespace internal
-  {
-    std::vector<unsigned int> csv_data_line_numbers(const std::string &filename)
-    {
-      std::ifstream in(filename);
-      std::vector<unsigned int> lines;
-      std::string line;
-      unsigned int number = 0;
-      bool had_header     = false;
-      while (std::getline(in, line))
-        {
-          ++number;
-          const auto first = line.find_first_not_of(" \t\r");
-          if (first == std::string::npos || line[first] == '#')
-            continue;
-          if (!had_header)
-            had_header = true;
-          else
-            lines.push_back(number);
-        }
-      return lines;
-    }
-
-    std::string where(const std::string &filename,
-                      const std::vector<unsigned int> &lines,
-                      const std::size_t row)
-    {
-      if (row < lines.size())
-        return "file '" + filename + "', line " + std::to_string(lines[row]);
-      return "'" + filename + "', row " + std::to_string(row + 1);
-    }
-  } // namespace internal
-
   namespace
   {
-    std::string number(const double x)
-    {
-      std::ostringstream out;
-      out.precision(10);
-      out << x;
-      return out.str();
-    }
-
     void check_level(const double E, const std::string &what)
     {
       if (!(E >= 0.0 && E <= 1.0))
-        throw InputError(what + ": drive level E = " + number(E) + " is outside [0, 1]");
+        throw InputError(what + ": drive level E = " + io::format_number(E, 10) +
+                         " is outside [0, 1]");
     }
 
     void check_end(const double end_time, const double last, const std::string &what)
     {
       if (!std::isfinite(end_time) || end_time < last)
-        throw InputError(what + ": end time " + number(end_time) + " ms is before " + number(last) +
-                         " ms");
+        throw InputError(what + ": end time " + io::format_number(end_time, 10) + " ms is before " +
+                         io::format_number(last, 10) + " ms");
     }
   } // namespace
 
@@ -82,10 +40,12 @@ namespace musculus::recruitment
     for (std::size_t k = 0; k < times.size(); ++k)
       {
         if (!std::isfinite(times[k]) || times[k] < 0)
-          throw InputError(what + ": step time " + number(times[k]) + " ms; expected a time >= 0");
+          throw InputError(what + ": step time " + io::format_number(times[k], 10) +
+                           " ms; expected a time >= 0");
         if (k > 0 && !(times[k] > times[k - 1]))
-          throw InputError(what + ": step time " + number(times[k]) + " ms does not follow " +
-                           number(times[k - 1]) + " ms; expected increasing times");
+          throw InputError(what + ": step time " + io::format_number(times[k], 10) +
+                           " ms does not follow " + io::format_number(times[k - 1], 10) +
+                           " ms; expected increasing times");
         check_level(levels[k], what + ", step " + std::to_string(k + 1));
       }
     check_end(t_end, times.empty() ? 0.0 : times.back(), what);
@@ -102,8 +62,9 @@ namespace musculus::recruitment
   {
     std::string text = "step drive: E = 0";
     for (std::size_t k = 0; k < times.size(); ++k)
-      text += ", " + number(levels[k]) + " from " + number(times[k]) + " ms";
-    return text + ", until " + number(t_end) + " ms";
+      text += ", " + io::format_number(levels[k], 10) + " from " + io::format_number(times[k], 10) +
+              " ms";
+    return text + ", until " + io::format_number(t_end, 10) + " ms";
   }
 
   ConstantDrive::ConstantDrive(const double level_, const double end_time_)
@@ -116,7 +77,8 @@ namespace musculus::recruitment
 
   std::string ConstantDrive::description() const
   {
-    return "constant drive: E = " + number(level) + " until " + number(t_end) + " ms";
+    return "constant drive: E = " + io::format_number(level, 10) + " until " +
+           io::format_number(t_end, 10) + " ms";
   }
 
   RampDrive::RampDrive(const double t_start_,
@@ -136,8 +98,9 @@ namespace musculus::recruitment
       "ramp drive ('Recruitment/Ramp start', 'Ramp peak time', 'Ramp hold end', "
       "'Ramp stop')";
     if (!(0 <= t_start && t_start <= t_peak && t_peak <= t_hold_end && t_hold_end <= t_stop))
-      throw InputError(what + ": times " + number(t_start) + ", " + number(t_peak) + ", " +
-                       number(t_hold_end) + ", " + number(t_stop) +
+      throw InputError(what + ": times " + io::format_number(t_start, 10) + ", " +
+                       io::format_number(t_peak, 10) + ", " + io::format_number(t_hold_end, 10) +
+                       ", " + io::format_number(t_stop, 10) +
                        " ms; expected 0 <= start <= peak time <= hold end <= stop");
     check_level(peak, "ramp drive ('Recruitment/Ramp peak')");
     check_end(t_end, 0.0, what);
@@ -157,9 +120,10 @@ namespace musculus::recruitment
 
   std::string RampDrive::description() const
   {
-    return "ramp drive: 0 -> " + number(peak) + " from " + number(t_start) + " to " +
-           number(t_peak) + " ms, hold until " + number(t_hold_end) + " ms, -> 0 at " +
-           number(t_stop) + " ms";
+    return "ramp drive: 0 -> " + io::format_number(peak, 10) + " from " +
+           io::format_number(t_start, 10) + " to " + io::format_number(t_peak, 10) +
+           " ms, hold until " + io::format_number(t_hold_end, 10) + " ms, -> 0 at " +
+           io::format_number(t_stop, 10) + " ms";
   }
 
   SinusoidDrive::SinusoidDrive(const double mean_,
@@ -173,11 +137,12 @@ namespace musculus::recruitment
   {
     if (!(mean - std::abs(amplitude) >= 0.0 && mean + std::abs(amplitude) <= 1.0))
       throw InputError(
-        "sinusoid drive ('Recruitment/Sinusoid mean', 'Sinusoid amplitude'): mean " + number(mean) +
-        " +- amplitude " + number(amplitude) +
+        "sinusoid drive ('Recruitment/Sinusoid mean', 'Sinusoid amplitude'): mean " +
+        io::format_number(mean, 10) + " +- amplitude " + io::format_number(amplitude, 10) +
         " leaves [0, 1]; expected mean - |amplitude| >= 0 and mean + |amplitude| <= 1");
     if (!(frequency_hz >= 0 && std::isfinite(frequency_hz)))
-      throw InputError("sinusoid drive: frequency " + number(frequency_hz) + " Hz; expected >= 0");
+      throw InputError("sinusoid drive: frequency " + io::format_number(frequency_hz, 10) +
+                       " Hz; expected >= 0");
     check_end(t_end, 0.0, "sinusoid drive");
   }
 
@@ -189,8 +154,9 @@ namespace musculus::recruitment
 
   std::string SinusoidDrive::description() const
   {
-    return "sinusoid drive: E = " + number(mean) + " + " + number(amplitude) + " sin(2 pi " +
-           number(frequency_hz) + " Hz t)";
+    return "sinusoid drive: E = " + io::format_number(mean, 10) + " + " +
+           io::format_number(amplitude, 10) + " sin(2 pi " + io::format_number(frequency_hz, 10) +
+           " Hz t)";
   }
 
   TableDrive::TableDrive(const std::string &filename)
@@ -203,7 +169,7 @@ namespace musculus::recruitment
         times.push_back(row[ct]);
         values.push_back(row[ce]);
       }
-    check(internal::csv_data_line_numbers(filename));
+    check(table.line_numbers);
   }
 
   TableDrive::TableDrive(const std::vector<double> &times_,
@@ -219,21 +185,27 @@ namespace musculus::recruitment
     check({});
   }
 
-  void TableDrive::check(const std::vector<unsigned int> &lines) const
+  void TableDrive::check(const std::vector<unsigned int> &line_numbers) const
   {
     if (times.empty())
       throw InputError("drive file '" + source + "' has no rows; expected rows 'time_ms,E'");
+    // Where row k came from: a line of the file, or a row of the given nodes (no line numbers).
+    io::CsvTable origin;
+    origin.filename     = source;
+    origin.line_numbers = line_numbers;
     for (std::size_t k = 0; k < times.size(); ++k)
       {
-        const std::string at = "drive " + internal::where(source, lines, k);
+        const std::string at = "drive " + origin.where(k);
         if (!std::isfinite(times[k]))
-          throw InputError(at + ": time " + number(times[k]) + " ms; expected a finite time");
+          throw InputError(at + ": time " + io::format_number(times[k], 10) +
+                           " ms; expected a finite time");
         if (k > 0 && !(times[k] > times[k - 1]))
-          throw InputError(at + ": time " + number(times[k]) +
-                           " ms does not increase (previous row: " + number(times[k - 1]) +
-                           " ms); expected strictly increasing times");
+          throw InputError(
+            at + ": time " + io::format_number(times[k], 10) +
+            " ms does not increase (previous row: " + io::format_number(times[k - 1], 10) +
+            " ms); expected strictly increasing times");
         if (!(values[k] >= 0.0 && values[k] <= 1.0))
-          throw InputError(at + ": E = " + number(values[k]) + " is outside [0, 1]");
+          throw InputError(at + ": E = " + io::format_number(values[k], 10) + " is outside [0, 1]");
       }
   }
 
@@ -251,7 +223,8 @@ namespace musculus::recruitment
   std::string TableDrive::description() const
   {
     return "drive table '" + source + "' (" + std::to_string(times.size()) + " points, " +
-           number(times.front()) + " to " + number(times.back()) + " ms)";
+           io::format_number(times.front(), 10) + " to " + io::format_number(times.back(), 10) +
+           " ms)";
   }
 
   std::vector<std::vector<double>> sample(const Drive &drive, const double dt)

@@ -3,7 +3,6 @@
 #include "io/atomic_file.h"
 #include "io/csv.h"
 #include "io/input_error.h"
-#include "recruitment/csv_lines.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,7 +14,6 @@ namespace musculus::recruitment
   Firings read_firings(const std::string &filename, const unsigned int n_motor_units)
   {
     const io::CsvTable table = io::read_csv(filename, {"time_ms", "mu"});
-    const auto lines         = internal::csv_data_line_numbers(filename);
     const std::size_t ct = table.column("time_ms"), cm = table.column("mu");
     std::vector<std::pair<double, unsigned int>> rows;
     unsigned int largest = 0;
@@ -23,7 +21,7 @@ namespace musculus::recruitment
       {
         const double t       = table.rows[r][ct];
         const double mu      = table.rows[r][cm];
-        const std::string at = "firing times " + internal::where(filename, lines, r);
+        const std::string at = "firing times " + table.where(r);
         if (!(mu >= 1 && mu == std::floor(mu) && mu < 1e9))
           throw InputError(
             at + ": mu = " + std::to_string(mu) +

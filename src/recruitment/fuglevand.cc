@@ -1,11 +1,11 @@
 #include "recruitment/fuglevand.h"
 
 #include "io/input_error.h"
+#include "io/number_format.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 #ifdef _OPENMP
 #  include <omp.h>
@@ -15,14 +15,6 @@ namespace musculus::recruitment
 {
   namespace
   {
-    std::string number(const double x)
-    {
-      std::ostringstream out;
-      out.precision(10);
-      out << x;
-      return out.str();
-    }
-
     constexpr double state_version  = 1.0;
     constexpr unsigned int header   = 5;
     constexpr unsigned int per_unit = 5;
@@ -53,25 +45,27 @@ namespace musculus::recruitment
     if (!excitation)
       throw std::logic_error("FuglevandModel: no drive");
     if (!(p.min_rate > 0 && p.peak_rate > p.min_rate && std::isfinite(p.peak_rate)))
-      throw InputError("recruitment: 'Recruitment/Minimum rate' = " + number(p.min_rate) +
-                       " Hz and 'Maximum rate' = " + number(p.peak_rate) +
-                       " Hz; expected 0 < minimum < maximum");
-    if (!(p.peak_rate_difference >= 0 && p.peak_rate_difference < p.peak_rate - p.min_rate))
       throw InputError(
-        "recruitment: 'Recruitment/Peak rate difference' = " + number(p.peak_rate_difference) +
-        " Hz; expected 0 <= difference < maximum - minimum rate (" +
-        number(p.peak_rate - p.min_rate) +
-        " Hz), so that the largest MU still peaks above its minimum");
+        "recruitment: 'Recruitment/Minimum rate' = " + io::format_number(p.min_rate, 10) +
+        " Hz and 'Maximum rate' = " + io::format_number(p.peak_rate, 10) +
+        " Hz; expected 0 < minimum < maximum");
+    if (!(p.peak_rate_difference >= 0 && p.peak_rate_difference < p.peak_rate - p.min_rate))
+      throw InputError("recruitment: 'Recruitment/Peak rate difference' = " +
+                       io::format_number(p.peak_rate_difference, 10) +
+                       " Hz; expected 0 <= difference < maximum - minimum rate (" +
+                       io::format_number(p.peak_rate - p.min_rate, 10) +
+                       " Hz), so that the largest MU still peaks above its minimum");
     if (!(p.coefficient_of_variation >= 0 && p.coefficient_of_variation * p.noise_bound < 1))
       throw InputError("recruitment: 'Recruitment/Coefficient of variation' = " +
-                       number(p.coefficient_of_variation) + "; expected 0 <= c_v < 1/" +
-                       number(p.noise_bound) + " so that 1 + eta c_v > 0 (Eq. 19)");
+                       io::format_number(p.coefficient_of_variation, 10) +
+                       "; expected 0 <= c_v < 1/" + io::format_number(p.noise_bound, 10) +
+                       " so that 1 + eta c_v > 0 (Eq. 19)");
     if (!(p.recruitment_range >= 1 && std::isfinite(p.recruitment_range)))
       throw InputError("recruitment: 'Recruitment/Recruitment range' = " +
-                       number(p.recruitment_range) + "; expected RR >= 1");
+                       io::format_number(p.recruitment_range, 10) + "; expected RR >= 1");
     if (!(p.gain > 0 && std::isfinite(p.gain)))
-      throw InputError("recruitment: 'Recruitment/Excitatory gain' = " + number(p.gain) +
-                       "; expected > 0");
+      throw InputError("recruitment: 'Recruitment/Excitatory gain' = " +
+                       io::format_number(p.gain, 10) + "; expected > 0");
     if (!(p.search_step > 0))
       throw std::logic_error("FuglevandModel: search step must be positive");
 
@@ -101,7 +95,8 @@ namespace musculus::recruitment
       {
         if (!(min_rates[i] > 0 && peak_rates[i] > min_rates[i] && std::isfinite(peak_rates[i])))
           throw InputError("recruitment: MU " + std::to_string(i + 1) + " has minimum rate " +
-                           number(min_rates[i]) + " Hz and peak rate " + number(peak_rates[i]) +
+                           io::format_number(min_rates[i], 10) + " Hz and peak rate " +
+                           io::format_number(peak_rates[i], 10) +
                            " Hz; expected 0 < minimum < peak");
         E_max = std::max(E_max, thresholds[i] + (peak_rates[i] - min_rates[i]) / p.gain);
       }
@@ -109,7 +104,7 @@ namespace musculus::recruitment
     if (excitation->piecewise_constant())
       jumps = excitation->jump_times();
     for (unsigned int i = 0; i < m; ++i)
-      units.push_back(MotorUnitState{false, 0.0, 0.0, -1, RandomStream(seed, i), 0});
+      units.push_back(MotorUnitState{false, 0.0, 0.0, -1, random::RandomStream(seed, i), 0});
   }
 
   double FuglevandModel::rate(const unsigned int i, const double E) const
@@ -247,8 +242,8 @@ namespace musculus::recruitment
   Firings FuglevandModel::advance_to(const double t_end)
   {
     if (t_end < t_now)
-      throw std::logic_error("FuglevandModel::advance_to(" + number(t_end) +
-                             "): before the current time " + number(t_now));
+      throw std::logic_error("FuglevandModel::advance_to(" + io::format_number(t_end, 10) +
+                             "): before the current time " + io::format_number(t_now, 10));
     const int m = units.size();
     Firings firings(m);
     const bool piecewise = excitation->piecewise_constant();
@@ -309,8 +304,9 @@ namespace musculus::recruitment
                        std::to_string(header + per_unit * units.size()) + " values), found " +
                        std::to_string(state.size()) + " values");
     if (!std::isnan(state[2]) && state[2] != static_cast<double>(seed))
-      throw InputError("recruitment checkpoint was written with seed " + number(state[2]) +
-                       ", this run has seed " + std::to_string(seed));
+      throw InputError("recruitment checkpoint was written with seed " +
+                       io::format_number(state[2], 10) + ", this run has seed " +
+                       std::to_string(seed));
     t_now   = state[3];
     started = state[4] != 0;
     for (std::size_t i = 0; i < units.size(); ++i)

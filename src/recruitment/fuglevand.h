@@ -1,8 +1,8 @@
 #pragma once
 
+#include "random/stream.h"
 #include "recruitment/drive.h"
 #include "recruitment/firing_source.h"
-#include "recruitment/random_stream.h"
 
 #include <cstdint>
 #include <memory>
@@ -148,7 +148,7 @@ namespace musculus::recruitment
       /// Grid points up to this index (from the anchor t_last, or the start time) are known not to
       /// fire.
       double scan_index = -1;
-      RandomStream stream;
+      random::RandomStream stream;
       unsigned long n_fallbacks = 0;
     };
 

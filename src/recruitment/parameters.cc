@@ -2,7 +2,7 @@
 
 #include "io/csv.h"
 #include "io/input_error.h"
-#include "recruitment/csv_lines.h"
+#include "io/number_format.h"
 #include "recruitment/firing_times.h"
 
 #include <deal.II/base/utilities.h>
@@ -17,135 +17,152 @@ namespace musculus::recruitment
     {
       return dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text, ','));
     }
+
+    /// The entries of the excitatory drive E(t).
+    void declare_drive_entries(dealii::ParameterHandler &prm, const RecruitmentParameters &defaults)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "Drive",
+        io::entry_text(defaults.drive),
+        Patterns::Selection("step|ramp|constant|sinusoid|table"),
+        "The excitatory drive E(t) in [0, 1]: 'step' (staircase, the published default), "
+        "'ramp' (up, hold, down), 'constant', 'sinusoid', or 'table' (Drive file). "
+        "SPEC.md section 6.");
+      prm.declare_entry(
+        "End time",
+        io::entry_text(defaults.end_time),
+        Patterns::Double(0),
+        "End of the drive and of `musculus firings` (ms) for step, ramp, constant and "
+        "sinusoid; a table ends at its last time. SPEC.md section 6.");
+      prm.declare_entry(
+        "Step times",
+        io::entry_text(defaults.step_times),
+        Patterns::List(Patterns::Double(0), 0, 10000, ","),
+        "Step drive: the times (ms, increasing) at which E steps; E = 0 before the first. "
+        "SPEC.md section 6.");
+      prm.declare_entry(
+        "Step levels",
+        io::entry_text(defaults.step_levels),
+        Patterns::List(Patterns::Double(0, 1), 0, 10000, ","),
+        "Step drive: E from each step time on, one per time, in [0, 1]. SPEC.md section 6.");
+      prm.declare_entry("Constant level",
+                        io::entry_text(defaults.constant_level),
+                        Patterns::Double(0, 1),
+                        "Constant drive: E in [0, 1]. SPEC.md section 6.");
+      prm.declare_entry(
+        "Ramp start",
+        io::entry_text(defaults.ramp_start),
+        Patterns::Double(0),
+        "Ramp drive: time (ms) at which E starts rising from 0. SPEC.md section 6.");
+      prm.declare_entry("Ramp peak time",
+                        io::entry_text(defaults.ramp_peak_time),
+                        Patterns::Double(0),
+                        "Ramp drive: time (ms) at which E reaches 'Ramp peak'. SPEC.md section 6.");
+      prm.declare_entry("Ramp hold end",
+                        io::entry_text(defaults.ramp_hold_end),
+                        Patterns::Double(0),
+                        "Ramp drive: time (ms) at which E starts falling. SPEC.md section 6.");
+      prm.declare_entry("Ramp stop",
+                        io::entry_text(defaults.ramp_stop),
+                        Patterns::Double(0),
+                        "Ramp drive: time (ms) at which E is back to 0. SPEC.md section 6.");
+      prm.declare_entry("Ramp peak",
+                        io::entry_text(defaults.ramp_peak),
+                        Patterns::Double(0, 1),
+                        "Ramp drive: the peak E in [0, 1]. SPEC.md section 6.");
+      prm.declare_entry(
+        "Sinusoid mean",
+        io::entry_text(defaults.sinusoid_mean),
+        Patterns::Double(0, 1),
+        "Sinusoid drive: mean E; E = mean + amplitude sin(2 pi f t). SPEC.md section 6.");
+      prm.declare_entry(
+        "Sinusoid amplitude",
+        io::entry_text(defaults.sinusoid_amplitude),
+        Patterns::Double(0, 1),
+        "Sinusoid drive: amplitude; mean +- amplitude must stay in [0, 1]. SPEC.md section 6.");
+      prm.declare_entry("Sinusoid frequency",
+                        io::entry_text(defaults.sinusoid_frequency),
+                        Patterns::Double(0),
+                        "Sinusoid drive: frequency f (Hz). SPEC.md section 6.");
+      prm.declare_entry(
+        "Drive file",
+        io::entry_text(defaults.drive_file),
+        Patterns::Anything(),
+        "Table drive: CSV file with header 'time_ms,E', times strictly increasing, E in [0, "
+        "1], linearly interpolated (constant before the first and after the last row). "
+        "SPEC.md section 6.");
+    }
+
+    /// The entries of Fuglevand's recruitment and rate coding (Table 3) and their files.
+    void declare_rate_coding_entries(dealii::ParameterHandler &prm,
+                                     const RecruitmentParameters &defaults)
+    {
+      using namespace dealii;
+      prm.declare_entry("Minimum rate",
+                        io::entry_text(defaults.min_rate),
+                        Patterns::Double(0),
+                        "F_min (Hz): discharge rate at recruitment (Table 3). SPEC.md section 6.");
+      prm.declare_entry(
+        "Maximum rate",
+        io::entry_text(defaults.peak_rate),
+        Patterns::Double(0),
+        "F_max (Hz): peak discharge rate of the smallest MU (Table 3). SPEC.md section 6.");
+      prm.declare_entry(
+        "Peak rate difference",
+        io::entry_text(defaults.peak_rate_difference),
+        Patterns::Double(0),
+        "Delta F^max (Hz): the largest MU peaks this much below F_max; peak rates fall "
+        "linearly with the threshold in between, F^max_i = F_max - Delta F^max (T_i - T_1) "
+        "/ (T_m - T_1) (Fuglevand 1993's PFRD, end points pinned) (Table 3). SPEC.md section 6.");
+      prm.declare_entry(
+        "Coefficient of variation",
+        io::entry_text(defaults.coefficient_of_variation),
+        Patterns::Double(0, 0.25),
+        "c_v of Eq. 19: intervals are 1 / ((1 + eta c_v) FR), eta ~ N(0, 1) clipped to "
+        "[-3.9, 3.9]; below 1/3.9 (Table 3). SPEC.md section 6.");
+      prm.declare_entry("Recruitment range",
+                        io::entry_text(defaults.recruitment_range),
+                        Patterns::Double(1),
+                        "RR: thresholds T_i = exp(i ln(RR) / m), so T_m = RR (Eq. 18, Table 3). "
+                        "SPEC.md section 6.");
+      prm.declare_entry(
+        "Excitatory gain",
+        io::entry_text(defaults.gain),
+        Patterns::Double(0),
+        "g_e (Hz per unit of excitation): FR_i = min(F_max, g_e (e - T_i) + F_min) (Table 3). "
+        "SPEC.md section 6.");
+      prm.declare_entry(
+        "Search step",
+        io::entry_text(defaults.search_step),
+        Patterns::Double(1e-6),
+        "Grid step (ms) on which firing times are bracketed for ramp, sinusoid and table "
+        "drives (then solved to 1e-9 ms); excitation windows shorter than it may be missed. "
+        "Step and constant drives are solved exactly. SPEC.md section 6.");
+      prm.declare_entry(
+        "Per-MU rates file",
+        io::entry_text(defaults.per_mu_rates_file),
+        Patterns::Anything(),
+        "Optional CSV with column 'mu' (1-based) and 'min_rate_Hz' and/or 'peak_rate_Hz': "
+        "per-MU minimum and peak rates (Hz) replacing Minimum rate and the peak rates of the "
+        "MUs it lists. SPEC.md section 6.");
+      prm.declare_entry(
+        "Firing times file",
+        io::entry_text(defaults.firing_times_file),
+        Patterns::Anything(),
+        "Optional CSV 'time_ms,mu' (1-based MUs, one row per firing, as firings.csv): if "
+        "given, these firings are used and the recruitment model is bypassed. SPEC.md "
+        "section 6.");
+    }
   } // namespace
 
   void RecruitmentParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
-    using namespace dealii;
+    // The default of every entry is the struct's initializer.
+    const RecruitmentParameters defaults{};
     prm.enter_subsection("Recruitment");
-    prm.declare_entry(
-      "Drive",
-      "step",
-      Patterns::Selection("step|ramp|constant|sinusoid|table"),
-      "The excitatory drive E(t) in [0, 1]: 'step' (staircase, the published default), "
-      "'ramp' (up, hold, down), 'constant', 'sinusoid', or 'table' (Drive file). "
-      "SPEC.md section 6.");
-    prm.declare_entry(
-      "End time",
-      "500",
-      Patterns::Double(0),
-      "End of the drive and of `musculus firings` (ms) for step, ramp, constant and "
-      "sinusoid; a table ends at its last time. SPEC.md section 6.");
-    prm.declare_entry(
-      "Step times",
-      "100, 200, 300, 400",
-      Patterns::List(Patterns::Double(0), 0, 10000, ","),
-      "Step drive: the times (ms, increasing) at which E steps; E = 0 before the first. "
-      "SPEC.md section 6.");
-    prm.declare_entry(
-      "Step levels",
-      "0.25, 0.5, 0.75, 1",
-      Patterns::List(Patterns::Double(0, 1), 0, 10000, ","),
-      "Step drive: E from each step time on, one per time, in [0, 1]. SPEC.md section 6.");
-    prm.declare_entry("Constant level",
-                      "0.5",
-                      Patterns::Double(0, 1),
-                      "Constant drive: E in [0, 1]. SPEC.md section 6.");
-    prm.declare_entry("Ramp start",
-                      "0",
-                      Patterns::Double(0),
-                      "Ramp drive: time (ms) at which E starts rising from 0. SPEC.md section 6.");
-    prm.declare_entry("Ramp peak time",
-                      "250",
-                      Patterns::Double(0),
-                      "Ramp drive: time (ms) at which E reaches 'Ramp peak'. SPEC.md section 6.");
-    prm.declare_entry("Ramp hold end",
-                      "250",
-                      Patterns::Double(0),
-                      "Ramp drive: time (ms) at which E starts falling. SPEC.md section 6.");
-    prm.declare_entry("Ramp stop",
-                      "500",
-                      Patterns::Double(0),
-                      "Ramp drive: time (ms) at which E is back to 0. SPEC.md section 6.");
-    prm.declare_entry("Ramp peak",
-                      "1",
-                      Patterns::Double(0, 1),
-                      "Ramp drive: the peak E in [0, 1]. SPEC.md section 6.");
-    prm.declare_entry(
-      "Sinusoid mean",
-      "0.5",
-      Patterns::Double(0, 1),
-      "Sinusoid drive: mean E; E = mean + amplitude sin(2 pi f t). SPEC.md section 6.");
-    prm.declare_entry(
-      "Sinusoid amplitude",
-      "0.5",
-      Patterns::Double(0, 1),
-      "Sinusoid drive: amplitude; mean +- amplitude must stay in [0, 1]. SPEC.md section 6.");
-    prm.declare_entry("Sinusoid frequency",
-                      "2",
-                      Patterns::Double(0),
-                      "Sinusoid drive: frequency f (Hz). SPEC.md section 6.");
-    prm.declare_entry(
-      "Drive file",
-      "",
-      Patterns::Anything(),
-      "Table drive: CSV file with header 'time_ms,E', times strictly increasing, E in [0, "
-      "1], linearly interpolated (constant before the first and after the last row). "
-      "SPEC.md section 6.");
-    prm.declare_entry("Minimum rate",
-                      "8",
-                      Patterns::Double(0),
-                      "F_min (Hz): discharge rate at recruitment (Table 3). SPEC.md section 6.");
-    prm.declare_entry(
-      "Maximum rate",
-      "40",
-      Patterns::Double(0),
-      "F_max (Hz): peak discharge rate of the smallest MU (Table 3). SPEC.md section 6.");
-    prm.declare_entry(
-      "Peak rate difference",
-      "0",
-      Patterns::Double(0),
-      "Delta F^max (Hz): the largest MU peaks this much below F_max; peak rates fall "
-      "linearly with the threshold in between, F^max_i = F_max - Delta F^max (T_i - T_1) "
-      "/ (T_m - T_1) (Fuglevand 1993's PFRD, end points pinned) (Table 3). SPEC.md section 6.");
-    prm.declare_entry(
-      "Coefficient of variation",
-      "0.2",
-      Patterns::Double(0, 0.25),
-      "c_v of Eq. 19: intervals are 1 / ((1 + eta c_v) FR), eta ~ N(0, 1) clipped to "
-      "[-3.9, 3.9]; below 1/3.9 (Table 3). SPEC.md section 6.");
-    prm.declare_entry(
-      "Recruitment range",
-      "30",
-      Patterns::Double(1),
-      "RR: thresholds T_i = exp(i ln(RR) / m), so T_m = RR (Eq. 18, Table 3). SPEC.md section 6.");
-    prm.declare_entry(
-      "Excitatory gain",
-      "2",
-      Patterns::Double(0),
-      "g_e (Hz per unit of excitation): FR_i = min(F_max, g_e (e - T_i) + F_min) (Table 3). "
-      "SPEC.md section 6.");
-    prm.declare_entry(
-      "Search step",
-      "0.1",
-      Patterns::Double(1e-6),
-      "Grid step (ms) on which firing times are bracketed for ramp, sinusoid and table "
-      "drives (then solved to 1e-9 ms); excitation windows shorter than it may be missed. "
-      "Step and constant drives are solved exactly. SPEC.md section 6.");
-    prm.declare_entry(
-      "Per-MU rates file",
-      "",
-      Patterns::Anything(),
-      "Optional CSV with column 'mu' (1-based) and 'min_rate_Hz' and/or 'peak_rate_Hz': "
-      "per-MU minimum and peak rates (Hz) replacing Minimum rate and the peak rates of the "
-      "MUs it lists. SPEC.md section 6.");
-    prm.declare_entry(
-      "Firing times file",
-      "",
-      Patterns::Anything(),
-      "Optional CSV 'time_ms,mu' (1-based MUs, one row per firing, as firings.csv): if "
-      "given, these firings are used and the recruitment model is bypassed. SPEC.md "
-      "section 6.");
+    declare_drive_entries(prm, defaults);
+    declare_rate_coding_entries(prm, defaults);
     prm.leave_subsection();
   }
 
@@ -225,7 +242,6 @@ namespace musculus::recruitment
         s.peak_rates.push_back(uniform.peak_rate(i));
       }
     const io::CsvTable table = io::read_csv(per_mu_rates_file, {"mu"});
-    const auto lines         = internal::csv_data_line_numbers(per_mu_rates_file);
     const std::size_t cm     = table.column("mu");
     auto find                = [&](const std::string &name) -> long {
       for (std::size_t c = 0; c < table.columns.size(); ++c)
@@ -241,19 +257,18 @@ namespace musculus::recruitment
       {
         const double mu = table.rows[r][cm];
         if (!(mu >= 1 && mu <= n_motor_units && mu == std::floor(mu)))
-          throw InputError("per-MU rates " + internal::where(per_mu_rates_file, lines, r) +
-                           ": mu = " + std::to_string(mu) + "; expected an integer in [1, " +
-                           std::to_string(n_motor_units) + "]");
+          throw InputError("per-MU rates " + table.where(r) + ": mu = " + std::to_string(mu) +
+                           "; expected an integer in [1, " + std::to_string(n_motor_units) + "]");
         const unsigned int i = static_cast<unsigned int>(mu) - 1;
         if (c_min >= 0)
           s.min_rates[i] = table.rows[r][c_min];
         if (c_peak >= 0)
           s.peak_rates[i] = table.rows[r][c_peak];
         if (!(s.min_rates[i] > 0 && s.peak_rates[i] > s.min_rates[i]))
-          throw InputError("per-MU rates " + internal::where(per_mu_rates_file, lines, r) +
-                           ": MU " + std::to_string(i + 1) + " gets minimum rate " +
-                           std::to_string(s.min_rates[i]) + " Hz and peak rate " +
-                           std::to_string(s.peak_rates[i]) + " Hz; expected 0 < minimum < peak");
+          throw InputError("per-MU rates " + table.where(r) + ": MU " + std::to_string(i + 1) +
+                           " gets minimum rate " + std::to_string(s.min_rates[i]) +
+                           " Hz and peak rate " + std::to_string(s.peak_rates[i]) +
+                           " Hz; expected 0 < minimum < peak");
       }
     return s;
   }

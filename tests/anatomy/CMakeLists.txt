@@ -29,7 +29,7 @@ musculus_add_test(test_anatomy_embedding_long
   LABELS verification long)
 
 musculus_add_test(test_anatomy_unit
-  SOURCES template_test.cc mesh_readers_test.cc anatomy_output_test.cc
+  SOURCES template_test.cc mesh_readers_test.cc anatomy_output_test.cc parameters_test.cc
   LIBS musculus::anatomy
   LABELS unit quick)
 

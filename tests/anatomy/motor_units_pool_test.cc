@@ -1,8 +1,8 @@
 // Unit tests of the motor-unit pool structure (SPEC.md section 3, Eqs. 1-7) on fibre sets built
 // here, without a mesh: only midpoints and compartments matter to the pool.
 #include "anatomy/motor_units.h"
-#include "anatomy/random_seed.h"
 #include "io/input_error.h"
+#include "random/seed.h"
 
 #include <approx.h>
 
@@ -14,6 +14,7 @@
 
 using namespace musculus;
 using namespace musculus::anatomy;
+using namespace musculus::random;
 using musculus::testing::approx;
 
 namespace
@@ -284,7 +285,7 @@ TEST(MotorUnitPool, GeneratorSequenceIsFixed)
 }
 
 // If this fails, the derivation of the random streams from "General/Random seed"
-// (anatomy/random_seed.h) has changed, which changes every pool and every firing time of every
+// (random/seed.h) has changed, which changes every pool and every firing time of every
 // run: the values were computed independently from the documented formula (Python, integers mod
 // 2^64).
 TEST(RandomSeed, DerivedSeedsFollowTheDocumentedHash)

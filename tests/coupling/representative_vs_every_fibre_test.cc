@@ -20,6 +20,7 @@ namespace
   coupling::SimulationParameters one_motor_unit(const std::string &firings, const bool every_fibre)
   {
     coupling::SimulationParameters p;
+    p.anatomy.mesh_file                          = "template";
     p.anatomy.fibre_diameter                     = 6;
     p.anatomy.grid_spacing                       = 0.25;
     p.anatomy.template_parameters.n_along_length = 3;

@@ -45,6 +45,23 @@ TEST(Csv, MalformedNumberNamesFileLineAndColumn)
     }
 }
 
+// If this fails, a table does not know the file line of each data row (comments, empty lines and
+// the header skipped), and an error about a row names the wrong line.
+TEST(Csv, EachRowKnowsItsLineInTheFile)
+{
+  const std::string path = temporary_path("lines.csv");
+  write_text(path, "# a comment\n\ntime_ms,E\n0,0\n  # another\n\n1,0.5\r\n   \n2,1\n");
+  const auto table = musculus::io::read_csv(path);
+  ASSERT_EQ(table.rows.size(), 3u);
+  EXPECT_EQ(table.line_numbers, (std::vector<unsigned int>{4, 7, 9}));
+  EXPECT_EQ(table.where(1), "file '" + path + "', line 7");
+  // A table not read from a file names its rows (1-based).
+  musculus::io::CsvTable given;
+  given.filename = "given nodes";
+  given.rows     = {{0, 0}, {1, 1}};
+  EXPECT_EQ(given.where(1), "'given nodes', row 2");
+}
+
 TEST(Csv, MissingColumnAndMissingFileAreInputErrors)
 {
   const std::string path = temporary_path("cols.csv");

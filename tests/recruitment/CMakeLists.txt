@@ -1,5 +1,5 @@
 musculus_add_test(test_recruitment
-  SOURCES drive_test.cc fuglevand_test.cc reproducibility_test.cc firing_times_test.cc
+  SOURCES drive_test.cc fuglevand_test.cc reproducibility_test.cc firing_times_test.cc parameters_test.cc
   LIBS musculus::recruitment
   LABELS unit quick)
 

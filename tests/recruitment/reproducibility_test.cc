@@ -3,15 +3,16 @@
 // checkpoint/restart.
 #include "approx.h"
 #include "io/input_error.h"
+#include "random/stream.h"
 #include "recruitment/firing_times.h"
 #include "recruitment/fuglevand.h"
-#include "recruitment/random_stream.h"
 
 #include <memory>
 #include <set>
 
 using namespace musculus;
 using namespace musculus::recruitment;
+using namespace musculus::random;
 
 namespace
 {
@@ -62,7 +63,7 @@ TEST(Reproducibility, SameSeedSameFirings)
 }
 
 // If this fails, the firing variability of an MU does not come from its own stream
-// derived_seed(seed, firing_variability, index) (anatomy/random_seed.h): it would share numbers
+// derived_seed(seed, firing_variability, index) (random/seed.h): it would share numbers
 // with the motor-unit pool (derived_seed(seed, motor_unit_pool, 0)) or with another MU. The first
 // two draws were computed independently from the documented formulas (Python, integers mod 2^64).
 TEST(Reproducibility, EachMotorUnitDrawsFromItsOwnDerivedStream)

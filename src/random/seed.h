@@ -8,10 +8,10 @@
  * has its own stream, keyed by (seed, purpose, index), so what one part draws never shifts another
  * part's numbers: changing the motor-unit pool parameters (more fibres, more MUs, another phi)
  * leaves the firing variability of every MU unchanged, and the firings of one MU never depend on
- * what another MU or the pool drew. It lives in anatomy, the lowest scale that draws, and is
- * header-only so that recruitment uses it without linking anatomy.
+ * what another MU or the pool drew. It belongs to no scale: anatomy (the pool) and recruitment (the
+ * firings) both link the header-only target musculus::random.
  */
-namespace musculus
+namespace musculus::random
 {
   /**
    * What a random stream is for: the second part of the key of derived_seed(). The values are part
@@ -51,4 +51,4 @@ namespace musculus
     const std::uint64_t h1 = splitmix64_mix(h0 + static_cast<std::uint64_t>(purpose) * gamma);
     return splitmix64_mix(h1 + (index + 1) * gamma);
   }
-} // namespace musculus
+} // namespace musculus::random

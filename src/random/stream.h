@@ -1,19 +1,19 @@
 #pragma once
 
-#include "anatomy/random_seed.h"
+#include "random/seed.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 
-namespace musculus::recruitment
+namespace musculus::random
 {
   /**
    * One motor unit's own stream of random numbers (SPEC.md section 3: one seed fixes every random
    * choice). It is SplitMix64 (Steele, Lea & Flood 2014; passes BigCrush), whose k-th output is a
    * hash of \f$s_0 + k\gamma\f$: the whole state is the starting point \f$s_0\f$ and the number
    * of draws made, so a checkpoint stores one count, exactly, in a double. The starting point of MU
-   * i is derived_seed(seed, RandomPurpose::firing_variability, i) (anatomy/random_seed.h), a
+   * i is derived_seed(seed, RandomPurpose::firing_variability, i) (random/seed.h), a
    * stream of its own, apart from the motor-unit pool's.
    *
    * Every MU having its own stream means that what one MU draws never shifts another's numbers:
@@ -73,4 +73,4 @@ namespace musculus::recruitment
     std::uint64_t start;
     std::uint64_t n_draws = 0;
   };
-} // namespace musculus::recruitment
+} // namespace musculus::random
