@@ -4,6 +4,7 @@ add_library(musculus_cellml STATIC
   interpreter.cc
   model_description.cc
   reader.cc
+  reader_math.cc
   units.cc
 )
 add_library(musculus::cellml ALIAS musculus_cellml)
