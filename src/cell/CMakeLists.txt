@@ -3,6 +3,7 @@ add_library(musculus_cell STATIC
   hodgkin_huxley_1952.cc
   integrators.cc
   shorten_2007.cc
+  shorten_2007_model.cc
 )
 add_library(musculus::cell ALIAS musculus_cell)
 musculus_setup_target(musculus_cell SIMD)

@@ -367,9 +367,47 @@ TEST(CellmlReader, MathmlSubset)
       << cases[i].mathml;
 }
 
+namespace
+{
+  /// A component with x (a parameter), y and z, left open for the <math> of an error case.
+  const std::string component_head = R"(<component name="c">
+  <variable name="x" units="dimensionless" initial_value="1"/>
+  <variable name="y" units="dimensionless"/>
+  <variable name="z" units="dimensionless"/>
+  )";
+
+  /// A model with a fault and where its message must point.
+  struct ErrorCase
+  {
+    std::string what;    ///< the fault
+    std::string text;    ///< the model
+    std::string element; ///< the element the message must name
+    std::string at;      ///< text on the line the message must name
+    std::string message; ///< part of the message
+  };
+
+  /// Each message must start with the file, the line of @p at and the element, and hold the
+  /// message's text.
+  void expect_clear_errors(const std::vector<ErrorCase> &cases)
+  {
+    for (const auto &c : cases)
+      {
+        const std::string message = error_of(c.text);
+        const std::string expected =
+          "bad.cellml:" + std::to_string(line_of(c.text, c.at)) + ": " + c.element;
+        EXPECT_EQ(message.find(expected), 0u)
+          << c.what << ": expected '" << expected << "...', got '" << message << "'";
+        EXPECT_NE(message.find(c.message), std::string::npos) << c.what << ": " << message;
+        if (::testing::Test::HasFailure())
+          std::cout << c.what << ": " << message << "\n";
+      }
+  }
+} // namespace
+
 // If this fails, a malformed or unsupported input is not reported clearly: each message must name
-// the file, the element and its line, so that a user can find and fix it.
-TEST(CellmlReader, ClearErrorsForMalformedInput)
+// the file, the element and its line, so that a user can find and fix it. (This and the next three
+// tests: an unreadable file, then faults in the MathML, the variables, the connections and units.)
+TEST(CellmlReader, ClearErrorsForUnreadableInput)
 {
   try
     {
@@ -391,57 +429,90 @@ TEST(CellmlReader, ClearErrorsForMalformedInput)
   EXPECT_NE(error_of(not_cellml).find("bad.cellml:2: <html>: the root element is not a CellML"),
             std::string::npos)
     << error_of(not_cellml);
+}
 
-  const std::string component_head = R"(<component name="c">
-  <variable name="x" units="dimensionless" initial_value="1"/>
-  <variable name="y" units="dimensionless"/>
-  <variable name="z" units="dimensionless"/>
-  )";
-  struct Case
-  {
-    std::string what;    ///< the fault
-    std::string text;    ///< the model
-    std::string element; ///< the element the message must name
-    std::string at;      ///< text on the line the message must name
-    std::string message; ///< part of the message
-  };
-  const std::vector<Case> cases = {
-    {"unknown MathML element",
-     model_text(component_head + math_open +
-                "\n<apply><eq/><ci>y</ci>\n<apply><sinc/><ci>x</ci></apply></apply>" + math_close +
-                "</component>"),
-     "<sinc>",
-     "<sinc/>",
-     "unsupported MathML operator"},
+// If this fails, an unknown or malformed MathML element is not reported with the file, element and
+// line.
+TEST(CellmlReader, MathmlErrorsNameTheElement)
+{
+  expect_clear_errors({
+  {"unknown MathML element",
+   model_text(component_head + math_open +
+              "\n<apply><eq/><ci>y</ci>\n<apply><sinc/><ci>x</ci></apply></apply>" + math_close +
+              "</component>"),
+   "<sinc>",
+   "<sinc/>",
+   "unsupported MathML operator"},
     {"unknown MathML token",
      model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<matrix/></apply>" +
                 math_close + "</component>"),
      "<matrix>",
      "<matrix/>",
      "unsupported MathML element"},
-    {"undefined variable",
-     model_text(component_head + math_open +
-                "\n<apply><eq/><ci>y</ci>\n<ci>undeclared</ci></apply>" + math_close +
-                "</component>"),
-     "<ci>",
-     "<ci>undeclared</ci>",
-     "undefined variable 'undeclared'"},
+    {"bad number",
+     model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<cn>1.2.3</cn></apply>" +
+                math_close + "</component>"),
+     "<cn>",
+     "<cn>1.2.3</cn>",
+     "'1.2.3' is not a number"},
+  {
+    "wrong arity",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci>\n<apply><divide/><ci>x</ci></apply>" + "</apply>" +
+                 math_close + "</component>"),
+      "<divide>", "<apply><divide/>", "applied to 1 arguments; expected 2"
+  }}});
+}
+
+// If this fails, a variable that is undefined, defined twice or in a cycle is not reported with the
+// file, element and line.
+TEST(CellmlReader, VariableErrorsNameTheEquation)
+{
+  expect_clear_errors({
+  {"undefined variable",
+   model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<ci>undeclared</ci></apply>" +
+              math_close + "</component>"),
+   "<ci>",
+   "<ci>undeclared</ci>",
+   "undefined variable 'undeclared'"},
     {"variable used but never defined",
      model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<ci>z</ci></apply>" +
                 math_close + "</component>"),
      "<ci>",
      "<ci>z</ci>",
      "neither an initial_value nor an equation"},
-    {"connection to a missing variable",
-     model_text(component_head +
-                "</component>\n<component name=\"d\">\n"
-                "<variable name=\"x\" units=\"dimensionless\" public_interface=\"in\"/>"
-                "</component>\n<connection><map_components component_1=\"c\" "
-                "component_2=\"d\"/>\n<map_variables variable_1=\"missing\" "
-                "variable_2=\"x\"/></connection>"),
-     "<map_variables>",
-     "variable_1=\"missing\"",
-     "'missing' is not a variable of component 'c'"},
+    {"cyclic algebraic equations",
+     model_text(
+       component_head + math_open +
+       "\n<apply><eq/><ci>y</ci><ci>z</ci></apply>\n<apply><eq/><ci>z</ci><ci>y</ci></apply>" +
+       math_close + "</component>"),
+     "<apply>",
+     "<apply><eq/><ci>y</ci><ci>z</ci>",
+     "cyclic algebraic equations: c.y -> c.z -> c.y"},
+  {
+    "variable defined twice",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci><ci>x</ci></apply>\n<apply><eq/><ci>y" +
+                 "</ci><cn>2</cn></apply>" + math_close + "</component>"),
+      "<ci>", "<apply><eq/><ci>y</ci><cn>2</cn>", "defined twice"
+  }}});
+}
+
+// If this fails, a broken connection, undefined units or an import is not reported with the file,
+// element and line.
+TEST(CellmlReader, ConnectionAndUnitErrorsNameTheElement)
+{
+  expect_clear_errors({
+  {"connection to a missing variable",
+   model_text(component_head +
+              "</component>\n<component name=\"d\">\n"
+              "<variable name=\"x\" units=\"dimensionless\" public_interface=\"in\"/>"
+              "</component>\n<connection><map_components component_1=\"c\" "
+              "component_2=\"d\"/>\n<map_variables variable_1=\"missing\" "
+              "variable_2=\"x\"/></connection>"),
+   "<map_variables>",
+   "variable_1=\"missing\"",
+   "'missing' is not a variable of component 'c'"},
     {"connection to a missing component",
      model_text(component_head + "</component>\n<connection>\n<map_components component_1=\"c\" "
                                  "component_2=\"nowhere\"/></connection>"),
@@ -458,21 +529,6 @@ TEST(CellmlReader, ClearErrorsForMalformedInput)
      "<map_variables>",
      "<map_variables variable_1=\"v\"",
      "different dimensions"},
-    {"cyclic algebraic equations",
-     model_text(
-       component_head + math_open +
-       "\n<apply><eq/><ci>y</ci><ci>z</ci></apply>\n<apply><eq/><ci>z</ci><ci>y</ci></apply>" +
-       math_close + "</component>"),
-     "<apply>",
-     "<apply><eq/><ci>y</ci><ci>z</ci>",
-     "cyclic algebraic equations: c.y -> c.z -> c.y"},
-    {"variable defined twice",
-     model_text(component_head + math_open +
-                "\n<apply><eq/><ci>y</ci><ci>x</ci></apply>\n<apply><eq/><ci>y" +
-                "</ci><cn>2</cn></apply>" + math_close + "</component>"),
-     "<ci>",
-     "<apply><eq/><ci>y</ci><cn>2</cn>",
-     "defined twice"},
     {"undefined units",
      model_text(
        "<component name=\"c\">\n<variable name=\"x\" units=\"furlong\" initial_value=\"1\"/>"
@@ -480,36 +536,12 @@ TEST(CellmlReader, ClearErrorsForMalformedInput)
      "<variable>",
      "units=\"furlong\"",
      "units 'furlong' are neither defined"},
-    {"import",
-     model_text(
-       "\n<import xlink:href=\"other.cellml\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"/>"),
-     "<import>",
-     "<import",
-     "imports are not supported"},
-    {"bad number",
-     model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<cn>1.2.3</cn></apply>" +
-                math_close + "</component>"),
-     "<cn>",
-     "<cn>1.2.3</cn>",
-     "'1.2.3' is not a number"},
-    {"wrong arity",
-     model_text(component_head + math_open +
-                "\n<apply><eq/><ci>y</ci>\n<apply><divide/><ci>x</ci></apply>" + "</apply>" +
-                math_close + "</component>"),
-     "<divide>",
-     "<apply><divide/>",
-     "applied to 1 arguments; expected 2"}};
-  for (const auto &c : cases)
-    {
-      const std::string message = error_of(c.text);
-      const std::string expected =
-        "bad.cellml:" + std::to_string(line_of(c.text, c.at)) + ": " + c.element;
-      EXPECT_EQ(message.find(expected), 0u)
-        << c.what << ": expected '" << expected << "...', got '" << message << "'";
-      EXPECT_NE(message.find(c.message), std::string::npos) << c.what << ": " << message;
-      if (::testing::Test::HasFailure())
-        std::cout << c.what << ": " << message << "\n";
-    }
+  {
+    "import",
+      model_text(
+        "\n<import xlink:href=\"other.cellml\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"/>"),
+      "<import>", "<import", "imports are not supported"
+  }}});
 }
 
 // If this fails, the adapter does not find V, C_m or the stimulus by their usual names, or set/get

@@ -48,6 +48,107 @@ namespace musculus::cell::cellml
     parameters[p] = value;
   }
 
+  namespace
+  {
+    /// The elementary functions of one argument (exp, ln, abs, floor, the trigonometric and
+    /// hyperbolic ones); NaN for any other operator.
+    double evaluate_function(const Operator op, const double x)
+    {
+      switch (op)
+        {
+          case Operator::exp:
+            return std::exp(x);
+          case Operator::ln:
+            return std::log(x);
+          case Operator::abs:
+            return std::abs(x);
+          case Operator::floor:
+            return std::floor(x);
+          case Operator::ceiling:
+            return std::ceil(x);
+          case Operator::sin:
+            return std::sin(x);
+          case Operator::cos:
+            return std::cos(x);
+          case Operator::tan:
+            return std::tan(x);
+          case Operator::sinh:
+            return std::sinh(x);
+          case Operator::cosh:
+            return std::cosh(x);
+          case Operator::tanh:
+            return std::tanh(x);
+          case Operator::arcsin:
+            return std::asin(x);
+          case Operator::arccos:
+            return std::acos(x);
+          case Operator::arctan:
+            return std::atan(x);
+          default:
+            break;
+        }
+      return std::nan("");
+    }
+
+    /**
+     * Relations (eq, lt, ..., neq) and logical operators (and, or, xor, not) as 0 or 1; @p x(i)
+     * evaluates argument i. NaN for any other operator.
+     */
+    template <typename Argument>
+    double evaluate_logical(const Operator op, const std::size_t n, const Argument &x)
+    {
+      switch (op)
+        {
+          case Operator::eq:
+          case Operator::lt:
+          case Operator::leq:
+          case Operator::gt:
+          case Operator::geq:
+            {
+              // An n-ary relation is a chain: a < b < c means a < b and b < c.
+              double left = x(0);
+              for (std::size_t i = 1; i < n; ++i)
+                {
+                  const double right = x(i);
+                  const bool holds   = op == Operator::eq    ? left == right
+                                       : op == Operator::lt  ? left < right
+                                       : op == Operator::leq ? left <= right
+                                       : op == Operator::gt  ? left > right
+                                                             : left >= right;
+                  if (!holds)
+                    return 0.0;
+                  left = right;
+                }
+              return 1.0;
+            }
+          case Operator::neq:
+            return x(0) != x(1) ? 1.0 : 0.0;
+          case Operator::logical_and:
+            for (std::size_t i = 0; i < n; ++i)
+              if (x(i) == 0.0)
+                return 0.0;
+            return 1.0;
+          case Operator::logical_or:
+            for (std::size_t i = 0; i < n; ++i)
+              if (x(i) != 0.0)
+                return 1.0;
+            return 0.0;
+          case Operator::logical_xor:
+            {
+              bool odd = false;
+              for (std::size_t i = 0; i < n; ++i)
+                odd ^= (x(i) != 0.0);
+              return odd ? 1.0 : 0.0;
+            }
+          case Operator::logical_not:
+            return x(0) == 0.0 ? 1.0 : 0.0;
+          default:
+            break;
+        }
+      return std::nan("");
+    }
+  } // namespace
+
   double Interpreter::evaluate(const Expression &e, const double *values)
   {
     const auto &a = e.arguments;
@@ -84,21 +185,11 @@ namespace musculus::cell::cellml
             const double degree = x(1);
             return degree == 2.0 ? std::sqrt(x(0)) : std::pow(x(0), 1.0 / degree);
           }
-        case Operator::exp:
-          return std::exp(x(0));
-        case Operator::ln:
-          return std::log(x(0));
         case Operator::log:
           {
             const double base = x(1);
             return base == 10.0 ? std::log10(x(0)) : std::log(x(0)) / std::log(base);
           }
-        case Operator::abs:
-          return std::abs(x(0));
-        case Operator::floor:
-          return std::floor(x(0));
-        case Operator::ceiling:
-          return std::ceil(x(0));
         case Operator::min:
           {
             double m = x(0);
@@ -115,24 +206,6 @@ namespace musculus::cell::cellml
           }
         case Operator::rem:
           return std::fmod(x(0), x(1));
-        case Operator::sin:
-          return std::sin(x(0));
-        case Operator::cos:
-          return std::cos(x(0));
-        case Operator::tan:
-          return std::tan(x(0));
-        case Operator::sinh:
-          return std::sinh(x(0));
-        case Operator::cosh:
-          return std::cosh(x(0));
-        case Operator::tanh:
-          return std::tanh(x(0));
-        case Operator::arcsin:
-          return std::asin(x(0));
-        case Operator::arccos:
-          return std::acos(x(0));
-        case Operator::arctan:
-          return std::atan(x(0));
         case Operator::piecewise:
           {
             const std::size_t n_pieces = e.has_otherwise ? (n - 1) / 2 : n / 2;
@@ -146,44 +219,14 @@ namespace musculus::cell::cellml
         case Operator::leq:
         case Operator::gt:
         case Operator::geq:
-          {
-            // An n-ary relation is a chain: a < b < c means a < b and b < c.
-            double left = x(0);
-            for (std::size_t i = 1; i < n; ++i)
-              {
-                const double right = x(i);
-                const bool holds   = e.op == Operator::eq    ? left == right
-                                     : e.op == Operator::lt  ? left < right
-                                     : e.op == Operator::leq ? left <= right
-                                     : e.op == Operator::gt  ? left > right
-                                                             : left >= right;
-                if (!holds)
-                  return 0.0;
-                left = right;
-              }
-            return 1.0;
-          }
         case Operator::neq:
-          return x(0) != x(1) ? 1.0 : 0.0;
         case Operator::logical_and:
-          for (std::size_t i = 0; i < n; ++i)
-            if (x(i) == 0.0)
-              return 0.0;
-          return 1.0;
         case Operator::logical_or:
-          for (std::size_t i = 0; i < n; ++i)
-            if (x(i) != 0.0)
-              return 1.0;
-          return 0.0;
         case Operator::logical_xor:
-          {
-            bool odd = false;
-            for (std::size_t i = 0; i < n; ++i)
-              odd ^= (x(i) != 0.0);
-            return odd ? 1.0 : 0.0;
-          }
         case Operator::logical_not:
-          return x(0) == 0.0 ? 1.0 : 0.0;
+          return evaluate_logical(e.op, n, x);
+        default:
+          return evaluate_function(e.op, x(0));
       }
     return std::nan("");
   }
