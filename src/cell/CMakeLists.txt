@@ -1,7 +1,9 @@
 add_library(musculus_cell STATIC
   cell_model.cc
+  fast_scheme.cc
   hodgkin_huxley_1952.cc
   integrators.cc
+  rest_state.cc
   shorten_2007.cc
   shorten_2007_model.cc
 )

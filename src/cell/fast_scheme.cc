@@ -1,0 +1,393 @@
+#include "cell/integrators.h"
+
+// The fast cell schemes (SPEC.md section 4): Rush–Larsen with explicit Euler or Heun, the
+// linearly implicit chains, FastStepper and RushLarsenIntegrator.
+
+#include "cell/named_values.h"
+#include "io/input_error.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace musculus::cell
+{
+  namespace
+  {
+    const NamedValues<FastScheme> fast_scheme_names = {
+      {"rush-larsen-heun", FastScheme::rush_larsen_heun},
+      {"rush-larsen-euler", FastScheme::rush_larsen_euler}};
+  } // namespace
+
+  std::string to_string(const FastScheme scheme)
+  {
+    return name_of(fast_scheme_names, scheme);
+  }
+
+  FastScheme fast_scheme_from_string(const std::string &scheme_name)
+  {
+    return value_named(fast_scheme_names, scheme_name, "fast cell integrator");
+  }
+
+  namespace
+  {
+    /**
+     * \f$ \varphi(z) = (e^z - 1)/z \f$, so that the exact solution of y' = a y + b over dt is
+     * \f$ y + dt\, \varphi(a\,dt)\, (a y + b) \f$ (Rush–Larsen). \f$ \varphi(0) = 1 \f$.
+     */
+    inline Batch phi(const Batch &z)
+    {
+      return xsimd::select(xsimd::abs(z) < Batch(1e-8), Batch(1.0) + 0.5 * z, xsimd::expm1(z) / z);
+    }
+
+    /// Longest stiff chain batch_step() handles.
+    constexpr std::size_t max_chain_length = 8;
+
+    /// How batch_step() integrates a state.
+    enum class StateKind : unsigned char
+    {
+      explicit_step, ///< forward Euler / Heun
+      rush_larsen,   ///< exponential with its coefficient a_s (CellModel::rush_larsen_states)
+      chain          ///< linearly implicit, with its stiff chain (CellModel::stiff_chains)
+    };
+
+    /**
+     * A stiff chain of the model and the LU factors of its tridiagonal matrix I - gamma dt J
+     * (Thomas algorithm; I - gamma dt J is an M-matrix for an exchange J, so no pivoting).
+     */
+    struct Chain
+    {
+      std::vector<unsigned int> states;
+      unsigned int first_link; ///< index of J(c_0, c_1) in the coefficient array
+      std::vector<Batch> multiplier, inverse_pivot, upper;
+    };
+
+    /**
+     * Scratch of one batched step: stage values of every state (structure of arrays, one Batch per
+     * state). Owned by one call of fast_step() or by one RushLarsenIntegrator::advance().
+     */
+    struct StepWorkspace
+    {
+      explicit StepWorkspace(const CellModel &model)
+          : n_states(model.n_states())
+          , kind(n_states, StateKind::explicit_step)
+          , y0(n_states)
+          , y1(n_states)
+          , f0(n_states)
+          , f1(n_states)
+          , k1(n_states)
+          , a0(model.n_linearization_coefficients())
+          , a1(model.n_linearization_coefficients())
+      {
+        const std::vector<bool> rush_larsen = model.rush_larsen_states();
+        for (unsigned int s = 0; s < n_states; ++s)
+          if (rush_larsen[s])
+            kind[s] = StateKind::rush_larsen;
+        unsigned int link = n_states;
+        for (const auto &states : model.stiff_chains())
+          {
+            // batch_step() solves a chain in a fixed-size scratch array.
+            if (states.size() < 2 || states.size() > max_chain_length)
+              throw SolverError("cell model '" + model.name() + "' has a stiff chain of " +
+                                std::to_string(states.size()) + " states (2 to " +
+                                std::to_string(max_chain_length) + " supported)");
+            Chain c;
+            c.states     = states;
+            c.first_link = link;
+            link += 2 * (static_cast<unsigned int>(states.size()) - 1);
+            c.multiplier.resize(states.size());
+            c.inverse_pivot.resize(states.size());
+            c.upper.resize(states.size());
+            for (const unsigned int s : states)
+              kind[s] = StateKind::chain;
+            chains.push_back(std::move(c));
+          }
+      }
+
+      unsigned int n_states;
+      std::vector<StateKind> kind;
+      std::vector<Chain> chains;
+      std::vector<Batch> y0, y1, f0, f1, k1, a0, a1;
+    };
+
+    /// Factorizes I - gamma_dt J of @p chain, J from the coefficients @p a.
+    inline void factorize(Chain &chain, const Batch *a, const double gamma_dt)
+    {
+      const std::size_t m    = chain.states.size();
+      Batch pivot            = 1.0 - gamma_dt * a[chain.states[0]];
+      chain.inverse_pivot[0] = 1.0 / pivot;
+      for (std::size_t j = 1; j < m; ++j)
+        {
+          const unsigned int link = chain.first_link + 2 * static_cast<unsigned int>(j - 1);
+          chain.upper[j - 1]      = -gamma_dt * a[link];     // row j-1, column j
+          const Batch lower       = -gamma_dt * a[link + 1]; // row j, column j-1
+          chain.multiplier[j]     = lower * chain.inverse_pivot[j - 1];
+          pivot = 1.0 - gamma_dt * a[chain.states[j]] - chain.multiplier[j] * chain.upper[j - 1];
+          chain.inverse_pivot[j] = 1.0 / pivot;
+        }
+    }
+
+    /// Solves (I - gamma dt J) x = b on @p chain (factorized) in place: @p x holds b on entry.
+    inline void solve(const Chain &chain, Batch *x)
+    {
+      const std::size_t m = chain.states.size();
+      for (std::size_t j = 1; j < m; ++j)
+        x[j] -= chain.multiplier[j] * x[j - 1];
+      x[m - 1] *= chain.inverse_pivot[m - 1];
+      for (std::size_t j = m - 1; j-- > 0;)
+        x[j] = (x[j] - chain.upper[j] * x[j + 1]) * chain.inverse_pivot[j];
+    }
+
+    /**
+     * gamma of ROS2: both roots 1 +- 1/sqrt(2) make it L-stable. Verwer et al. take 1 + 1/sqrt(2)
+     * (positive stability function); 1 - 1/sqrt(2) has a 34 times smaller error constant
+     * (|1/3 - gamma| in e^z - R(z) = (1/3 - gamma) z^3 + ...), and measured on a Shorten twitch at
+     * 2.5e-3 ms peak A_2 within 1.6e-4 instead of 2e-3 of CVODE; its R(z) is negative but above
+     * -0.21 for z < -2.4, so the stiff modes still decay by a factor 5 per step (no negative
+     * concentrations seen in 40 Hz x 500 ms trains).
+     */
+    const double ros2_gamma = 1.0 - 1.0 / std::sqrt(2.0);
+
+    /**
+     * One fast step of the cells in the lanes of ws.y0; the result is left in ws.y1. Three
+     * partitions, all reducing to Heun's rule (Euler's for rush-larsen-euler) as the stiffness
+     * goes to 0, so that the combination keeps their order:
+     * - Rush–Larsen states: exponential steps of y' = a_k y + b_k (predictor at y0, corrector with
+     *   the average of the linearizations at y0 and at the predictor);
+     * - stiff chains: ROS2 (Verwer, Spee, Blom, Hundsdorfer 1999), a two-stage Rosenbrock–W method
+     *   that is L-stable and second order whatever the Jacobian approximation (so J may omit the
+     *   non-stiff couplings), with the chain's
+     *   tridiagonal stiff Jacobian at y0: (I - gamma dt J) k1 = f(y0), (I - gamma dt J) k2 =
+     *   f(y0 + dt k1) - 2 k1, y1 = y0 + dt (3 k1 + k2)/2; for rush-larsen-euler the linearly
+     *   implicit Euler step (I - dt J) k1 = f(y0), y1 = y0 + dt k1. J conserves what the chain
+     *   exchanges, so the step does too;
+     * - the other states: Heun (Euler).
+     * An equilibrium of f is a fixed point of the step (f0 = f1 = 0 give y1 = y0).
+     */
+    void batch_step(const CellModel &model,
+                    const double t,
+                    const double dt,
+                    const Batch &i_app,
+                    const FastScheme scheme,
+                    StepWorkspace &ws)
+    {
+      const unsigned int n = ws.n_states;
+      const bool euler     = scheme == FastScheme::rush_larsen_euler;
+      // The model depends on t only through its own stimulus, which is constant on a step (steps
+      // never straddle its edges). Sampling it at the midpoint keeps it on in the corrector of a
+      // pulse's last step, where t + dt is the edge itself: sampling at t + dt would drop half of
+      // that step's charge (a first-order error, 0.2 mV in vS at 2.5e-3 ms).
+      const double t_mid = t + 0.5 * dt;
+      model.rhs_batch(t_mid, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
+      // Stage 1: the predictor (and the whole step of the Euler variant).
+      for (unsigned int s = 0; s < n; ++s)
+        if (ws.kind[s] == StateKind::rush_larsen)
+          ws.y1[s] = ws.y0[s] + dt * phi(ws.a0[s] * dt) * ws.f0[s];
+        else if (ws.kind[s] == StateKind::explicit_step)
+          ws.y1[s] = ws.y0[s] + dt * ws.f0[s];
+      Batch x[max_chain_length];
+      for (Chain &chain : ws.chains)
+        {
+          const std::size_t m = chain.states.size();
+          factorize(chain, ws.a0.data(), (euler ? 1.0 : ros2_gamma) * dt);
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f0[chain.states[j]];
+          solve(chain, x);
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              ws.k1[chain.states[j]] = x[j];
+              ws.y1[chain.states[j]] = ws.y0[chain.states[j]] + dt * x[j];
+            }
+        }
+      if (euler)
+        return;
+
+      // Stage 2: the corrector.
+      model.rhs_batch(t_mid, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
+      for (const Chain &chain : ws.chains)
+        {
+          const std::size_t m = chain.states.size();
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f1[chain.states[j]] - 2.0 * ws.k1[chain.states[j]];
+          solve(chain, x);
+          // Stored in f1, no longer needed for these states (y1 is still read below).
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              const unsigned int s = chain.states[j];
+              ws.f1[s]             = ws.y0[s] + dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
+            }
+        }
+      for (unsigned int s = 0; s < n; ++s)
+        if (ws.kind[s] == StateKind::rush_larsen)
+          {
+            // The average of the linearizations y' = a_k y + b_k (b_k = f_k - a_k y_k), solved
+            // exactly: second order, and Heun's rule as a -> 0.
+            const Batch a_mean = 0.5 * (ws.a0[s] + ws.a1[s]);
+            const Batch slope =
+              0.5 * (ws.f0[s] + ws.f1[s]) + 0.5 * ws.a1[s] * (ws.y0[s] - ws.y1[s]);
+            ws.y1[s] = ws.y0[s] + dt * phi(a_mean * dt) * slope;
+          }
+        else if (ws.kind[s] == StateKind::explicit_step)
+          ws.y1[s] = ws.y0[s] + (0.5 * dt) * (ws.f0[s] + ws.f1[s]);
+        else
+          ws.y1[s] = ws.f1[s];
+    }
+  } // namespace
+
+  namespace
+  {
+    /// fast_step() with a given workspace (so that repeated single-cell steps do not reallocate
+    /// it).
+    void fast_step(const CellModel &model,
+                   StepWorkspace &ws,
+                   const double t,
+                   const double dt,
+                   const std::size_t n_nodes,
+                   const std::size_t stride,
+                   double *states,
+                   const double *i_app,
+                   const FastScheme scheme)
+    {
+      constexpr std::size_t width = Batch::size;
+      const unsigned int n        = ws.n_states;
+
+      for (std::size_t begin = 0; begin < n_nodes; begin += width)
+        {
+          const std::size_t n_lanes = std::min(width, n_nodes - begin);
+          Batch current(0.0);
+          if (n_lanes == width)
+            {
+              for (unsigned int s = 0; s < n; ++s)
+                ws.y0[s] = Batch::load_unaligned(states + s * stride + begin);
+              if (i_app != nullptr)
+                current = Batch::load_unaligned(i_app + begin);
+            }
+          else
+            {
+              // Remainder: fill the unused lanes with copies of the last node (valid states, so no
+              // spurious NaN or overflow), compute, and store only the valid lanes.
+              alignas(64) double lane[width];
+              for (unsigned int s = 0; s < n; ++s)
+                {
+                  for (std::size_t l = 0; l < width; ++l)
+                    lane[l] = states[s * stride + begin + std::min(l, n_lanes - 1)];
+                  ws.y0[s] = Batch::load_aligned(lane);
+                }
+              if (i_app != nullptr)
+                {
+                  for (std::size_t l = 0; l < width; ++l)
+                    lane[l] = i_app[begin + std::min(l, n_lanes - 1)];
+                  current = Batch::load_aligned(lane);
+                }
+            }
+
+          batch_step(model, t, dt, current, scheme, ws);
+
+          if (n_lanes == width)
+            for (unsigned int s = 0; s < n; ++s)
+              ws.y1[s].store_unaligned(states + s * stride + begin);
+          else
+            {
+              alignas(64) double lane[width];
+              for (unsigned int s = 0; s < n; ++s)
+                {
+                  ws.y1[s].store_aligned(lane);
+                  for (std::size_t l = 0; l < n_lanes; ++l)
+                    states[s * stride + begin + l] = lane[l];
+                }
+            }
+        }
+    }
+
+  } // namespace
+
+  void fast_step(const CellModel &model,
+                 const double t,
+                 const double dt,
+                 const std::size_t n_nodes,
+                 const std::size_t stride,
+                 double *states,
+                 const double *i_app,
+                 const FastScheme scheme)
+  {
+    StepWorkspace ws(model);
+    fast_step(model, ws, t, dt, n_nodes, stride, states, i_app, scheme);
+  }
+
+  struct FastStepper::Workspace : StepWorkspace
+  {
+    using StepWorkspace::StepWorkspace;
+  };
+
+  FastStepper::FastStepper(const CellModel &model)
+      : workspace(std::make_unique<Workspace>(model))
+  {
+  }
+
+  FastStepper::~FastStepper()                                  = default;
+  FastStepper::FastStepper(FastStepper &&) noexcept            = default;
+  FastStepper &FastStepper::operator=(FastStepper &&) noexcept = default;
+
+  void FastStepper::step(const CellModel &model,
+                         const double t,
+                         const double dt,
+                         const std::size_t n_nodes,
+                         const std::size_t stride,
+                         double *states,
+                         const double *i_app,
+                         const FastScheme scheme)
+  {
+    fast_step(model, *workspace, t, dt, n_nodes, stride, states, i_app, scheme);
+  }
+
+  // ---- RushLarsenIntegrator
+  // --------------------------------------------------------------------------
+
+  RushLarsenIntegrator::RushLarsenIntegrator(const double dt, const FastScheme scheme)
+      : dt(dt)
+      , scheme(scheme)
+  {
+    if (!(dt > 0.0) || !std::isfinite(dt))
+      throw InputError("the step of the fast cell integrator must be positive (got " +
+                       std::to_string(dt) + " ms)");
+  }
+
+  void RushLarsenIntegrator::advance(const CellModel &model,
+                                     const double t_begin,
+                                     const double t_end,
+                                     const double i_app,
+                                     std::vector<double> &y)
+  {
+    // Segments between own-stimulus edges, each covered by equal steps of at most dt (so that the
+    // steps land exactly on the edges and on t_end).
+    std::vector<double> stops = model.own_stimulus_edges(t_begin, t_end);
+    stops.push_back(t_end);
+    StepWorkspace ws(model);
+    double t = t_begin;
+    for (const double stop : stops)
+      {
+        const double length = stop - t;
+        if (length <= 0.0)
+          continue;
+        const long n_steps = std::max(1L, static_cast<long>(std::ceil(length / dt - 1e-9)));
+        const double h     = length / n_steps;
+        for (long k = 0; k < n_steps; ++k)
+          {
+            // One cell in every lane: the same kernel as fast_step().
+            fast_step(model, ws, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
+            ++steps;
+          }
+        t = stop;
+      }
+    for (const double v : y)
+      if (!std::isfinite(v))
+        {
+          std::ostringstream message;
+          message << "fast cell integrator (" << name() << ", dt = " << dt
+                  << " ms) produced a non-finite "
+                  << "state by t = " << t_end << " ms: the step is too large for model '"
+                  << model.name() << "'";
+          throw SolverError(message.str());
+        }
+  }
+} // namespace musculus::cell
