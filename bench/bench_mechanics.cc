@@ -23,7 +23,7 @@ namespace
     settings.refinements = refinements;
     auto solver          = std::make_unique<mechanics::QuasiStaticSolver>(
       mesh, mechanics::MaterialConstants::from(mechanics::MechanicsParameters()), settings);
-    solver->set_uniform_activation(mechanics::ActiveState{0.5, 0, 0, 0});
+    solver->set_uniform_activation(mechanics::ActiveState{0.5});
     return solver;
   }
 
@@ -64,7 +64,7 @@ namespace
         state.ResumeTiming();
         for (unsigned int k = 0; k < 20; ++k)
           {
-            solver->set_uniform_activation(mechanics::ActiveState{0.1 + 0.01 * k, 0, 0, 0});
+            solver->set_uniform_activation(mechanics::ActiveState{0.1 + 0.01 * k});
             solver->solve();
             ++n_solves;
             n_linear += solver->n_newton_iterations();

@@ -107,88 +107,102 @@ namespace musculus::app
     }
 
 
-    void run(const MechanicsOptions &options)
+    /// What the steps of a `musculus mechanics` run share (all owned by run()).
+    struct Run
     {
-      const AllParameters all = options.parameters.read();
-      const auto &p           = all.mechanics;
-      const MPI_Comm comm     = MPI_COMM_WORLD;
-      const bool root         = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
-      if (p.activation_model != "prescribed")
-        throw InputError(
-          "Mechanics/Activation model = " + p.activation_model +
-          ": `musculus mechanics` runs the prescribed activation alpha; the multi-scale law "
-          "is driven by the coupled simulation (SPEC.md section 10)");
-      const ActivationSchedule alpha(p);
-      const mechanics::MaterialConstants constants = mechanics::MaterialConstants::from(p);
-      mechanics::SolverSettings settings           = mechanics::SolverSettings::from(p);
-      const std::string dir                        = options.output_dir;
-      io::create_directories(dir);
+      const AllParameters &all;
+      const mechanics::MechanicsParameters &p;
+      const ActivationSchedule &alpha;
+      const mechanics::MaterialConstants &constants;
+      const mechanics::SolverSettings &settings;
+      const anatomy::MuscleMesh &mesh;
+      const std::string dir;
+      const MPI_Comm comm = MPI_COMM_WORLD;
+      const bool root     = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
+    };
 
-      const anatomy::MuscleMesh mesh = make_mesh(all, options.parameters.filename);
-      // The generated block is a verification geometry without aponeurosis: held at its ends.
-      if (p.mesh_source == "block")
-        settings.transmission = mechanics::ForceTransmission::end_faces;
-      mechanics::QuasiStaticSolver solver(mesh, constants, settings, comm);
-      solver.set_attachment_displacement(p.prescribed_displacement_mm);
-      if (root)
-        {
-          std::cout << "musculus mechanics: " << mesh.source << ", " << solver.n_active_cells()
-                    << " cells, " << solver.n_dofs() << " DoFs (Q2-Q1), "
-                    << dealii::Utilities::MPI::n_mpi_processes(comm) << " process(es); ";
-          if (settings.transmission == mechanics::ForceTransmission::end_faces)
-            std::cout << "end faces held, muscle length "
-                      << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
-                      << " mm, attachment areas " << solver.attachment_area(0) << ", "
-                      << solver.attachment_area(1) << " mm^2" << std::endl;
-          else
-            std::cout << p.force_transmission << ": insertion " << solver.attachment_area(0)
-                      << " mm of edge, origins " << solver.attachment_area(1)
-                      << " mm^2, aponeurosis " << solver.aponeurosis_area()
-                      << " mm^2, insertion to origins' centroid "
-                      << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
-                      << " mm" << std::endl;
-        }
+    /// The solver's size and supports, on rank 0.
+    void print_setup(const Run &run, const mechanics::QuasiStaticSolver &solver)
+    {
+      if (!run.root)
+        return;
+      std::cout << "musculus mechanics: " << run.mesh.source << ", " << solver.n_active_cells()
+                << " cells, " << solver.n_dofs() << " DoFs (Q2-Q1), "
+                << dealii::Utilities::MPI::n_mpi_processes(run.comm) << " process(es); ";
+      if (run.settings.transmission == mechanics::ForceTransmission::end_faces)
+        std::cout << "end faces held, muscle length "
+                  << solver.attachment_centroid(0).distance(solver.attachment_centroid(1))
+                  << " mm, attachment areas " << solver.attachment_area(0) << ", "
+                  << solver.attachment_area(1) << " mm^2" << std::endl;
+      else
+        std::cout << run.p.force_transmission << ": insertion " << solver.attachment_area(0)
+                  << " mm of edge, origins " << solver.attachment_area(1) << " mm^2, aponeurosis "
+                  << solver.aponeurosis_area() << " mm^2, insertion to origins' centroid "
+                  << solver.attachment_centroid(0).distance(solver.attachment_centroid(1)) << " mm"
+                  << std::endl;
+    }
 
-      // The resting force (SPEC.md section 8: results are reported as force and force above rest):
-      // the force with alpha = 0 under the same boundary conditions, i.e. the passive force of the
-      // prescribed displacement (zero when isometric). It also starts the time loop from rest.
-      solver.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
+    /**
+     * The resting force (SPEC.md section 8: results are reported as force and force above rest):
+     * the force with alpha = 0 under the same boundary conditions, i.e. the passive force of the
+     * prescribed displacement (zero when isometric). It also starts the time loop from rest.
+     */
+    double solve_at_rest(const Run &run, mechanics::QuasiStaticSolver &solver)
+    {
+      solver.set_uniform_activation(mechanics::ActiveState{0.0});
       solver.solve();
       const double rest_force = solver.attachment_forces()[0].along_line;
-      if (root)
+      if (run.root)
         std::cout << "  resting force (alpha = 0): " << rest_force << " N" << std::endl;
+      return rest_force;
+    }
 
-      std::unique_ptr<io::CsvWriter> csv;
-      if (root)
-        csv = std::make_unique<io::CsvWriter>(dir + "/force.csv",
-                                              std::vector<std::string>{"t_ms",
-                                                                       "force_N",
-                                                                       "force_above_rest_N",
-                                                                       "force_2_N",
-                                                                       "magnitude_N",
-                                                                       "magnitude_2_N",
-                                                                       "force_x_N",
-                                                                       "force_y_N",
-                                                                       "force_z_N",
-                                                                       "force_2_x_N",
-                                                                       "force_2_y_N",
-                                                                       "force_2_z_N",
-                                                                       "alpha",
-                                                                       "newton_iterations"});
+    /// force.csv with its header (rank 0 only; null elsewhere).
+    std::unique_ptr<io::CsvWriter> open_force_csv(const Run &run)
+    {
+      if (!run.root)
+        return nullptr;
+      return std::make_unique<io::CsvWriter>(run.dir + "/force.csv",
+                                             std::vector<std::string>{"t_ms",
+                                                                      "force_N",
+                                                                      "force_above_rest_N",
+                                                                      "force_2_N",
+                                                                      "magnitude_N",
+                                                                      "magnitude_2_N",
+                                                                      "force_x_N",
+                                                                      "force_y_N",
+                                                                      "force_z_N",
+                                                                      "force_2_x_N",
+                                                                      "force_2_y_N",
+                                                                      "force_2_z_N",
+                                                                      "alpha",
+                                                                      "newton_iterations"});
+    }
+
+    /// The number of time steps of the series (End time / Time step, 0: one solve).
+    unsigned int n_time_steps(const mechanics::MechanicsParameters &p)
+    {
+      return static_cast<unsigned int>(std::floor(p.end_time_ms / p.time_step_ms + 1e-9));
+    }
+
+    /// The time series under alpha(t): force.csv and the ParaView series, one row per step.
+    void run_time_series(const Run &run, mechanics::QuasiStaticSolver &solver, double rest_force)
+    {
+      const auto &p  = run.p;
+      const auto csv = open_force_csv(run);
       std::vector<std::pair<double, std::string>> pvd;
-      const unsigned int n_steps =
-        static_cast<unsigned int>(std::floor(p.end_time_ms / p.time_step_ms + 1e-9));
+      const unsigned int n_steps = n_time_steps(p);
       for (unsigned int step = 0; step <= n_steps; ++step)
         {
           const double t = step * p.time_step_ms;
-          const double a = alpha(t);
-          solver.set_uniform_activation(mechanics::ActiveState{a, 0, 0, 0});
+          const double a = run.alpha(t);
+          solver.set_uniform_activation(mechanics::ActiveState{a});
           // The first solve is the static start; the steps after it advance time (the
           // force-velocity relation sees their rate).
           solver.set_time_step(step == 0 ? 0.0 : p.time_step_ms * 1e-3);
           solver.solve(); // a SolverError leaves force.csv and the .pvd with every completed step
           const auto f = solver.attachment_forces();
-          if (root)
+          if (run.root)
             {
               std::vector<double> row{t};
               for (const double x : mechanics::force_row_values(f, rest_force))
@@ -197,10 +211,10 @@ namespace musculus::app
               row.push_back(double(solver.n_newton_iterations()));
               csv->write_row(row);
             }
-          pvd.emplace_back(t, solver.write_vtu(dir, "mechanics", step));
-          if (root)
+          pvd.emplace_back(t, solver.write_vtu(run.dir, "mechanics", step));
+          if (run.root)
             {
-              io::AtomicFile file(dir + "/mechanics.pvd");
+              io::AtomicFile file(run.dir + "/mechanics.pvd");
               dealii::DataOutBase::write_pvd_record(file.stream(), pvd);
               file.commit();
               std::cout << "  t = " << std::setw(8) << t << " ms  alpha = " << std::setw(6) << a
@@ -209,14 +223,21 @@ namespace musculus::app
                         << solver.n_newton_iterations() << " Newton iterations" << std::endl;
             }
         }
-      if (root)
-        std::cout << "  wrote " << dir << "/force.csv, mechanics.pvd" << std::endl;
+      if (run.root)
+        std::cout << "  wrote " << run.dir << "/force.csv, mechanics.pvd" << std::endl;
+    }
 
-      // The force against the ideal isometric force of the fibres (SPEC.md section 7):
-      // sigma_ten alpha f_active(1) PCSA cos(pennation), PCSA and pennation measured on the fibres
-      // the Anatomy subsection embeds (anatomy/architecture.h).
+    /**
+     * summary.json: the last force, and on an anatomical mesh the force against the ideal
+     * isometric force of the fibres (SPEC.md section 7), sigma_ten alpha f_active(1) PCSA
+     * cos(pennation), PCSA and pennation measured on the fibres the Anatomy subsection embeds
+     * (anatomy/architecture.h).
+     */
+    void write_summary(const Run &run, const mechanics::QuasiStaticSolver &solver)
+    {
+      const auto &p = run.p;
       nlohmann::json summary;
-      summary["mesh_source"]        = mesh.source;
+      summary["mesh_source"]        = run.mesh.source;
       summary["force_transmission"] = p.mesh_source == "block" ? "end faces" : p.force_transmission;
       summary["n_dofs"]             = solver.n_dofs();
       const auto last               = solver.attachment_forces();
@@ -224,9 +245,11 @@ namespace musculus::app
       summary["force_2_N"]          = last[1].along_line;
       if (p.mesh_source == "anatomy")
         {
-          const auto fibres = anatomy::embed_fibres(mesh, anatomy::EmbeddingOptions(all.anatomy));
+          const auto &constants = run.constants;
+          const auto fibres =
+            anatomy::embed_fibres(run.mesh, anatomy::EmbeddingOptions(run.all.anatomy));
           const auto architecture = anatomy::fibre_architecture(fibres, solver.line_of_action());
-          const double a_end      = alpha(n_steps * p.time_step_ms);
+          const double a_end      = run.alpha(n_time_steps(p) * p.time_step_ms);
           const double ideal      = constants.sigma_ten * a_end *
                                constants.force_length.active(constants.force_length.lambda_opt) *
                                architecture.pcsa_cos_pennation();
@@ -237,7 +260,7 @@ namespace musculus::app
           summary["mean_fibre_length_mm"] = architecture.mean_fibre_length;
           summary["ideal_force_N"]        = ideal;
           summary["force_over_ideal"]     = ideal > 0 ? last[0].along_line / ideal : 0.0;
-          if (root)
+          if (run.root)
             std::cout << "  fibres: " << architecture.n_fibres << ", PCSA "
                       << architecture.pcsa / 100.0 << " cm^2, mean pennation "
                       << architecture.mean_pennation << " deg to the line of action; sigma_ten "
@@ -245,27 +268,26 @@ namespace musculus::app
                       << " N; F / that = " << (ideal > 0 ? last[0].along_line / ideal : 0.0)
                       << std::endl;
         }
-      if (root)
+      if (run.root)
         {
-          io::AtomicFile file(dir + "/summary.json");
+          io::AtomicFile file(run.dir + "/summary.json");
           file.stream() << summary.dump(2) << "\n";
           file.commit();
         }
+    }
 
-      if (p.force_length_stretches.empty())
-        return;
-      // The study starts again from the reference state, with a solver of its own (the series
-      // above leaves the muscle active).
-      mechanics::QuasiStaticSolver study(mesh, constants, settings, comm);
-      // Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
-      // each length; active = total - passive. Lengths relative to the centroid distance of the
-      // end-face attachments, or with a force path to the muscle's extent along the tendon's line
-      // of action (the belly length; the insertion moves by (stretch - 1) times it).
+    /**
+     * The rest length of the force-length study: the centroid distance of the end-face
+     * attachments, or with a force path the muscle's extent along the tendon's line of action (the
+     * belly length; the insertion moves by (stretch - 1) times it).
+     */
+    double study_rest_length(const Run &run, const mechanics::QuasiStaticSolver &study)
+    {
       double length = study.attachment_centroid(0).distance(study.attachment_centroid(1));
-      if (settings.transmission != mechanics::ForceTransmission::end_faces)
+      if (run.settings.transmission != mechanics::ForceTransmission::end_faces)
         {
           double low = std::numeric_limits<double>::max(), high = -low;
-          for (const auto &element : mesh.elements)
+          for (const auto &element : run.mesh.elements)
             for (const auto &node : element.nodes)
               {
                 const double s = node * study.line_of_action();
@@ -274,6 +296,22 @@ namespace musculus::app
               }
           length = high - low;
         }
+      return length;
+    }
+
+    /**
+     * Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
+     * each length; active = total - passive. With an activation time alpha rises over a quarter of
+     * it, is held, and falls again after the reading (the force-velocity relation holds the
+     * fibres). Rows: stretch, length, passive, total, active.
+     */
+    std::vector<std::vector<double>> force_length_study(const Run &run)
+    {
+      const auto &p = run.p;
+      // The study starts again from the reference state, with a solver of its own (the series
+      // leaves the muscle active).
+      mechanics::QuasiStaticSolver study(run.mesh, run.constants, run.settings, run.comm);
+      const double length = study_rest_length(run, study);
       std::vector<std::vector<double>> rows;
       // The activation time in steps: a quarter to rise, the rest held (and a quarter to fall).
       const unsigned int n_active =
@@ -284,7 +322,7 @@ namespace musculus::app
         for (unsigned int k = 1; k <= n; ++k)
           {
             const double a = from + (to - from) * std::min(1.0, double(k) / n_ramp);
-            study.set_uniform_activation(mechanics::ActiveState{a, 0, 0, 0});
+            study.set_uniform_activation(mechanics::ActiveState{a});
             study.solve();
           }
         study.set_time_step(0.0);
@@ -292,12 +330,12 @@ namespace musculus::app
       for (const double stretch : p.force_length_stretches)
         {
           study.set_attachment_displacement((stretch - 1.0) * length);
-          study.set_uniform_activation(mechanics::ActiveState{0.0, 0, 0, 0});
+          study.set_uniform_activation(mechanics::ActiveState{0.0});
           study.solve(); // passive: static
           const double passive = study.attachment_forces()[0].along_line;
           if (n_active == 0)
             {
-              study.set_uniform_activation(mechanics::ActiveState{p.alpha, 0, 0, 0});
+              study.set_uniform_activation(mechanics::ActiveState{p.alpha});
               study.solve();
             }
           else
@@ -306,17 +344,26 @@ namespace musculus::app
           if (n_active > 0)
             activate(p.alpha, 0.0, n_ramp);
           rows.push_back({stretch, stretch * length, passive, total, total - passive});
-          if (root)
+          if (run.root)
             std::cout << "  force-length: stretch " << stretch << "  passive " << passive
                       << " N  total " << total << " N" << std::endl;
         }
-      if (!root)
+      return rows;
+    }
+
+    /// force_length.csv (rank 0) and, unless --no-plot, its PNG by tools/plot_force_length.py.
+    void write_force_length(const Run &run,
+                            const std::vector<std::vector<double>> &rows,
+                            const bool no_plot)
+    {
+      if (!run.root)
         return;
+      const std::string &dir = run.dir;
       io::write_csv(dir + "/force_length.csv",
                     {"stretch", "length_mm", "passive_force_N", "total_force_N", "active_force_N"},
                     rows);
       std::cout << "  wrote " << dir << "/force_length.csv" << std::endl;
-      if (options.no_plot)
+      if (no_plot)
         return;
       const std::string command =
         io::plotting_python() + " " +
@@ -328,6 +375,33 @@ namespace musculus::app
                   << command << " failed); the CSV is complete" << std::endl;
       else
         std::cout << "  wrote " << dir << "/force_length.png" << std::endl;
+    }
+
+    /// `musculus mechanics`: set-up, the resting force, the time series, the summary, the
+    /// force-length study.
+    void run(const MechanicsOptions &options)
+    {
+      const AllParameters all = options.parameters.read();
+      const auto &p           = all.mechanics;
+      const ActivationSchedule alpha(p);
+      const mechanics::MaterialConstants constants = mechanics::MaterialConstants::from(p);
+      mechanics::SolverSettings settings           = mechanics::SolverSettings::from(p);
+      io::create_directories(options.output_dir);
+      const anatomy::MuscleMesh mesh = make_mesh(all, options.parameters.filename);
+      // The generated block is a verification geometry without aponeurosis: held at its ends.
+      if (p.mesh_source == "block")
+        settings.transmission = mechanics::ForceTransmission::end_faces;
+      const Run run{all, p, alpha, constants, settings, mesh, options.output_dir};
+
+      mechanics::QuasiStaticSolver solver(mesh, constants, settings, run.comm);
+      solver.set_attachment_displacement(p.prescribed_displacement_mm);
+      print_setup(run, solver);
+      const double rest_force = solve_at_rest(run, solver);
+      run_time_series(run, solver, rest_force);
+      write_summary(run, solver);
+      if (p.force_length_stretches.empty())
+        return;
+      write_force_length(run, force_length_study(run), options.no_plot);
     }
   } // namespace
 

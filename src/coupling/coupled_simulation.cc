@@ -343,13 +343,10 @@ namespace musculus::coupling
     build_cables();
     timers->setup["cables_s"] = seconds_since(start);
 
-    // Mechanics (SPEC.md sections 7, 8) with one virtual fibre type whose A_2^max is 1.
+    // Mechanics (SPEC.md sections 7, 8): the multi-scale law, fed the normalized A_2 computed here.
     start                                  = Clock::now();
     mechanics::MaterialConstants constants = mechanics::MaterialConstants::from(p.mechanics);
     constants.multiscale                   = true;
-    constants.A2_max                       = {1.0};
-    constants.A2_rest                      = {0.0};
-    constants.subtract_rest_A2             = false;
     solver =
       std::make_unique<mechanics::QuasiStaticSolver>(muscle,
                                                      constants,
@@ -509,9 +506,8 @@ namespace musculus::coupling
     std::vector<mechanics::ActiveState> states(a.size());
     for (std::size_t g = 0; g < a.size(); ++g)
       {
-        states[g].A_1        = s[g] - a[g];
-        states[g].A_2        = a[g];
-        states[g].fibre_type = 0;
+        states[g].attached_crossbridges_uM = s[g];
+        states[g].normalized_A2            = a[g];
       }
     solver->set_activation(states);
     timers->loop["homogenization_s"] += seconds_since(start);

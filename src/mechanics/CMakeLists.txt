@@ -5,7 +5,13 @@ add_library(musculus_mechanics STATIC
   material.cc
   aponeurosis.cc
   geometry.cc
+  quadrature_point.cc
   solver.cc
+  solver_assembly.cc
+  solver_constraints.cc
+  solver_discretization.cc
+  solver_force_path.cc
+  solver_newton.cc
 )
 add_library(musculus::mechanics ALIAS musculus_mechanics)
 musculus_setup_target(musculus_mechanics)

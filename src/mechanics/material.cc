@@ -81,11 +81,7 @@ namespace musculus::mechanics
     c.force_velocity.v_max       = p.max_shortening_velocity;
     c.force_velocity.curvature   = p.force_velocity_curvature;
     c.force_velocity.f_ecc       = p.eccentric_force_limit;
-    c.multiscale                 = p.activation_model == "multiscale";
     c.c_trop                     = p.c_trop_uM;
-    c.A2_max                     = p.A2_max_uM;
-    c.A2_rest                    = p.A2_rest_uM;
-    c.subtract_rest_A2           = p.subtract_rest_A2;
     c.check();
     return c;
   }
@@ -115,16 +111,6 @@ namespace musculus::mechanics
                        ": expected a value > 1 (lengthening raises the active force)");
     if (!(force_length.x_min < force_length.x_max))
       throw InputError("Mechanics/Active force-length range: expected xmin < xmax");
-    for (std::size_t i = 0; i < A2_max.size(); ++i)
-      {
-        positive(A2_max[i], "A2 max", "uM");
-        if (subtract_rest_A2 && i < A2_rest.size() && !(A2_max[i] > A2_rest[i]))
-          throw InputError("Mechanics/A2 max must exceed Mechanics/A2 rest for every fibre type");
-      }
-    if (subtract_rest_A2 && A2_rest.size() < A2_max.size())
-      throw InputError(
-        "Mechanics/Subtract resting A2 = true needs Mechanics/A2 rest for every fibre type "
-        "of Mechanics/A2 max");
   }
 
   double MaterialConstants::stress_scale() const
@@ -142,14 +128,8 @@ namespace musculus::mechanics
   {
     if (!c.multiscale)
       return active.alpha * c.sigma_ten;
-    if (active.fibre_type >= c.A2_max.size())
-      throw InputError("Mechanics/A2 max has no value for fibre type " +
-                       std::to_string(active.fibre_type) + " (SPEC.md section 8)");
-    const double A2_ratio = c.subtract_rest_A2
-                              ? (active.A_2 - c.A2_rest[active.fibre_type]) /
-                                  (c.A2_max[active.fibre_type] - c.A2_rest[active.fibre_type])
-                              : active.A_2 / c.A2_max[active.fibre_type];
-    return (active.A_1 + active.A_2) / c.c_trop * c.sigma_pass + A2_ratio * c.sigma_ten;
+    return active.attached_crossbridges_uM / c.c_trop * c.sigma_pass +
+           active.normalized_A2 * c.sigma_ten;
   }
 
   StressState MuscleMaterial::evaluate(const dealii::SymmetricTensor<2, 3> &C,

@@ -71,11 +71,10 @@ namespace musculus::mechanics
     double sigma_ten  = 0.03;      ///< sigma_ten^ff, MPa
     ForceLength force_length;
     ForceVelocity force_velocity;
-    bool multiscale = false;     ///< active term from A_1, A_2 (SPEC.md section 8) instead of alpha
-    double c_trop   = 140.0;     ///< uM
-    std::vector<double> A2_max;  ///< per fibre type, uM
-    std::vector<double> A2_rest; ///< per fibre type, uM
-    bool subtract_rest_A2 = false;
+    /// The multi-scale active term of SPEC.md section 8 (MuscleMaterial::active_stress) instead of
+    /// the prescribed alpha; set by the coupled simulation, which computes its inputs.
+    bool multiscale = false;
+    double c_trop   = 140.0; ///< total troponin (uM), T_tot of the cell model
 
     /// The constants of the parameter file, c1 and c2 converted from kPa to MPa; checked.
     static MaterialConstants from(const MechanicsParameters &parameters);
@@ -86,15 +85,18 @@ namespace musculus::mechanics
   };
 
   /**
-   * The active input of the law at one quadrature point: alpha for the prescribed-activation law,
-   * A_1, A_2 (uM) and the fibre type (index into A2_max, A2_rest) for the multi-scale law.
+   * The active input of the law at one quadrature point. The prescribed law reads alpha; the
+   * multi-scale law (MaterialConstants::multiscale) reads what the coupling computes from the cell
+   * states (SPEC.md section 8), already homogenized to the point: the attached cross-bridges
+   * A_1 + A_2 (uM) and the normalized post-power-stroke state, A_2 / A_2^max or (A_2 - A_2^rest) /
+   * (A_2^max - A_2^rest) with A_2^max (and A_2^rest) of the fibre's type (the coupling owns this
+   * normalization and A_2^max).
    */
   struct ActiveState
   {
-    double alpha            = 0.0;
-    double A_1              = 0.0;
-    double A_2              = 0.0;
-    unsigned int fibre_type = 0;
+    double alpha                    = 0.0; ///< prescribed activation, [0, 1]
+    double attached_crossbridges_uM = 0.0; ///< A_1 + A_2 (uM)
+    double normalized_A2            = 0.0; ///< A_2 normalized by the fibre type's A_2^max (1)
   };
 
   /// What the law returns at one point: stress, its consistent tangent, and derived scalars for
@@ -113,15 +115,16 @@ namespace musculus::mechanics
   /**
    * The incompressible transversely isotropic muscle law at a quadrature point (SPEC.md sections 7,
    * 8): \f[ S = c_1 I + c_2 (I_1 I - C) - p \sqrt{I_3} C^{-1}
-   *       + \frac{\sigma_{pass}^{ff}}{I_4} f_{passive}(\lambda) a_0 \otimes a_0 + S_{active} \f]
-   * with S_active = alpha (sigma_ten^ff / I4) f_active(lambda) a0 (x) a0 (prescribed activation,
-   * Eq. 11 of the original) or \f[ S_{active} = \Big[\frac{A_1 + A_2}{c_{trop}}
-   * \frac{\sigma_{pass}^{ff}}{I_4}
-   *     + \frac{A_2}{A_2^{max}} \frac{\sigma_{ten}^{ff}}{I_4}\Big] f_{active}(\lambda) a_0 \otimes
-   * a_0 \f] (multi-scale, SPEC.md section 8; optionally (A_2 - A_2^rest)/(A_2^max - A_2^rest) for
-   * A_2/A_2^max), multiplied by f_V of ForceVelocity when that is enabled and a time step is
-   * given. Knows nothing of DoFs: C, a0, p, the active state and the stretch history in, S and
-   * dS/dC out.
+   *       + \frac{\sigma_{pass}^{ff}}{I_4} f_{passive}(\lambda) a_0 \otimes a_0
+   *       + \frac{T}{I_4} f_{active}(\lambda) f_V a_0 \otimes a_0 \f]
+   * with the active stress T of active_stress(): \f$T = \alpha \sigma_{ten}^{ff}\f$ (prescribed
+   * activation, Eq. 11 of the original) or, multi-scale (SPEC.md section 8),
+   * \f[ T = \frac{A_1 + A_2}{c_{trop}} \sigma_{pass}^{ff} + a\, \sigma_{ten}^{ff},\qquad
+   *     a = \frac{A_2}{A_2^{max}} \text{ or } \frac{A_2 - A_2^{rest}}{A_2^{max} - A_2^{rest}} \f]
+   * (A_1 + A_2 = ActiveState::attached_crossbridges_uM, a = ActiveState::normalized_A2, both
+   * computed by the coupling); f_V is ForceVelocity's multiplier when that is enabled and a time
+   * step is given, else 1. Knows nothing of DoFs: C, a0, p, the active state and the stretch
+   * history in, S and dS/dC out.
    */
   class MuscleMaterial
   {
@@ -142,7 +145,8 @@ namespace musculus::mechanics
 
     /**
      * The stress T (MPa) with S_active = T f_active(lambda) / I4 a0 (x) a0: alpha sigma_ten^ff, or
-     * (A_1 + A_2)/c_trop sigma_pass^ff + A_2/A_2^max sigma_ten^ff (SPEC.md section 8).
+     * attached_crossbridges_uM / c_trop sigma_pass^ff + normalized_A2 sigma_ten^ff (SPEC.md
+     * section 8).
      */
     double active_stress(const ActiveState &active) const;
 

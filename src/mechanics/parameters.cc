@@ -1,6 +1,7 @@
 #include "mechanics/parameters.h"
 
 #include "io/input_error.h"
+#include "io/number_format.h"
 
 #include <deal.II/base/utilities.h>
 
@@ -8,236 +9,256 @@ namespace musculus::mechanics
 {
   namespace
   {
+    using io::entry_text;
+
     std::vector<double> doubles(const std::string &text)
     {
       return dealii::Utilities::string_to_double(dealii::Utilities::split_string_list(text));
+    }
+
+    /// The material constants of the muscle law (SPEC.md section 7).
+    void declare_material(dealii::ParameterHandler &prm, const MechanicsParameters &d)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "c1",
+        entry_text(d.c1_kPa),
+        Patterns::Double(),
+        "Mooney-Rivlin constant c1 in S = c1 I + c2 (I1 I - C) - ... (kPa, must be > "
+        "0). SPEC.md section 7.");
+      prm.declare_entry("c2",
+                        entry_text(d.c2_kPa),
+                        Patterns::Double(),
+                        "Mooney-Rivlin constant c2 (kPa, must be > 0). SPEC.md section 7.");
+      prm.declare_entry(
+        "Sigma pass ff",
+        entry_text(d.sigma_pass_MPa),
+        Patterns::Double(),
+        "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
+      prm.declare_entry(
+        "Sigma ten ff",
+        entry_text(d.sigma_ten_MPa),
+        Patterns::Double(),
+        "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0): the specific tension of "
+        "human muscle, 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & Minetti 1992, Eur J Appl "
+        "Physiol 65:438). The seed prints 0.03 MPa (scenarios/published-parameters.prm). SPEC.md "
+        "sections 7, 8.");
+      prm.declare_entry(
+        "Optimal stretch",
+        entry_text(d.lambda_opt),
+        Patterns::Double(),
+        "lambda_opt in x = lambda/lambda_opt of f_active (1, > 0). SPEC.md section 7.");
+      prm.declare_entry(
+        "Active force-length coefficients",
+        entry_text(d.f_active_coefficients),
+        Patterns::List(Patterns::Double(), 3, 3),
+        "a2, a1, a0 of f_active(x) = max(0, a2 x^2 + a1 x + a0) (1). SPEC.md section 7.");
+      prm.declare_entry("Active force-length range",
+                        entry_text(std::vector<double>{d.f_active_min_x, d.f_active_max_x}),
+                        Patterns::List(Patterns::Double(0), 2, 2),
+                        "f_active is zero outside xmin <= x <= xmax (1). SPEC.md section 7.");
+      prm.declare_entry(
+        "Passive force-length scale",
+        entry_text(d.f_passive_scale),
+        Patterns::Double(0),
+        "f_passive(lambda) = scale (exp(rate (lambda - 1)) - 1) for lambda > 1 (1). "
+        "SPEC.md section 7.");
+      prm.declare_entry("Passive force-length rate",
+                        entry_text(d.f_passive_rate),
+                        Patterns::Double(0),
+                        "The rate in f_passive (1). SPEC.md section 7.");
+    }
+
+    /// The prescribed activation and the multi-scale law's troponin (SPEC.md sections 7, 8), the
+    /// force-velocity relation (doc/mechanics.md).
+    void declare_activation(dealii::ParameterHandler &prm, const MechanicsParameters &d)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "Activation",
+        entry_text(d.alpha),
+        Patterns::Double(0, 1),
+        "Uniform prescribed activation alpha (1) when no activation table is given. "
+        "SPEC.md section 7.");
+      prm.declare_entry(
+        "Activation table",
+        entry_text(d.activation_table),
+        Patterns::Anything(),
+        "CSV file with columns t_ms,alpha (linear interpolation, constant beyond the "
+        "ends); empty: constant Activation.");
+      prm.declare_entry("Troponin concentration",
+                        entry_text(d.c_trop_uM),
+                        Patterns::Double(),
+                        "c_trop = T_tot of the cell model (uM, > 0). SPEC.md section 8.");
+      prm.declare_entry(
+        "Force-velocity",
+        entry_text(d.force_velocity),
+        Patterns::Selection("hill|none"),
+        "The active stress times f_V of the fibre's stretch rate (doc/mechanics.md): hill = Hill's "
+        "hyperbola in shortening (Hill 1938), rising to Eccentric force limit in lengthening, the "
+        "rate from the previous mechanics increment (coupled runs and time series); none = no rate "
+        "dependence (SPEC.md section 7 as written). Static solves never see a rate.");
+      prm.declare_entry("Maximum shortening velocity",
+                        entry_text(d.max_shortening_velocity),
+                        Patterns::Double(),
+                        "v_max of the force-velocity relation (optimal fibre lengths per second, "
+                        "> 0): 10 /s, the value of musculoskeletal models of human muscle (Zajac "
+                        "1989, Crit Rev Biomed Eng 17:359).");
+      prm.declare_entry("Force-velocity curvature",
+                        entry_text(d.force_velocity_curvature),
+                        Patterns::Double(),
+                        "Hill's a / F_0 of the shortening branch (> 0; 0.25, Hill 1938, Proc R Soc "
+                        "Lond B 126:136).");
+      prm.declare_entry("Eccentric force limit",
+                        entry_text(d.eccentric_force_limit),
+                        Patterns::Double(),
+                        "The limit of f_V in fast lengthening (> 1; 1.8, Katz 1939, J Physiol "
+                        "96:45, as in Zajac 1989).");
+    }
+
+    /// Newton's method and the load steps.
+    void declare_solver(dealii::ParameterHandler &prm, const MechanicsParameters &d)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "Global refinements",
+        entry_text(d.refinements),
+        Patterns::Integer(0, 6),
+        "Uniform refinements of the muscle mesh (each element split in 8 per refinement).");
+      prm.declare_entry(
+        "Newton tolerance",
+        entry_text(d.newton_tolerance),
+        Patterns::Double(1e-16, 1e-2),
+        "Newton stops when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3 (sigma_ref the largest "
+        "material stress constant, L the mesh size) (1). SPEC.md section 7.");
+      prm.declare_entry("Max Newton iterations",
+                        entry_text(d.max_newton_iterations),
+                        Patterns::Integer(1, 1000),
+                        "Newton iterations per load step before the step is halved.");
+      prm.declare_entry("Max step halvings",
+                        entry_text(d.max_step_halvings),
+                        Patterns::Integer(0, 30),
+                        "How often a load step that fails to converge is halved before the solve "
+                        "stops with an error.");
+      prm.declare_entry("Line search",
+                        entry_text(d.line_search),
+                        Patterns::Bool(),
+                        "Backtracking line search on the residual norm in each Newton step.");
+    }
+
+    /// Boundary conditions and the force path (SPEC.md section 7).
+    void declare_force_transmission(dealii::ParameterHandler &prm, const MechanicsParameters &d)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "Prescribed displacement",
+        entry_text(d.prescribed_displacement_mm),
+        Patterns::Double(),
+        "Displacement of the insertion (with end faces: of the second attachment) "
+        "along the line of action (mm; > 0 lengthens); 0: isometric. SPEC.md section "
+        "7.");
+      prm.declare_entry(
+        "Force transmission",
+        entry_text(d.force_transmission),
+        Patterns::Selection("tendon|rigid insertion|end faces"),
+        "How force gets from the fibres to the bones (SPEC.md section 7, doc/mechanics.md): tendon "
+        "(the default) = the origins held, "
+        "the aponeurosis and tendon an elastic membrane on the aponeurosis faces, the insertion "
+        "(the "
+        "tendon's end) held; the tendon force is the reaction at the insertion. rigid insertion = "
+        "the "
+        "whole aponeurosis moves with the tendon's end (verification). end faces = the two end "
+        "faces "
+        "of the long axis held (the attachments; no aponeurosis). The faces come from the Anatomy "
+        "subsection or the mesh file's physical groups.");
+      prm.declare_entry(
+        "Aponeurosis thickness",
+        entry_text(d.aponeurosis_thickness_mm),
+        Patterns::Double(),
+        "Thickness t of the aponeurosis and tendon sheet (mm, > 0); its stiffness per "
+        "width is t times the moduli. SPEC.md section 7.");
+      prm.declare_entry(
+        "Tendon modulus",
+        entry_text(d.tendon_modulus_MPa),
+        Patterns::Double(),
+        "Young's modulus Y_t of the sheet's collagen along the tendon's line of action "
+        "(MPa, > 0): human tibialis anterior tendon 1.2 GPa at maximal load (Maganaris "
+        "& Paul 1999, J Physiol 521:307). SPEC.md section 7.");
+      prm.declare_entry(
+        "Aponeurosis sheet modulus",
+        entry_text(d.sheet_modulus_MPa),
+        Patterns::Double(),
+        "Isotropic in-plane modulus Y_s of the sheet across the collagen and in shear "
+        "(MPa, > 0; a choice: 1 % of the tendon modulus). SPEC.md section 7.");
+      prm.declare_entry("Tendon line of action",
+                        entry_text(d.line_of_action),
+                        Patterns::List(Patterns::Double(), 0, 3),
+                        "Unit vector (x, y, z) of the tendon's line of action, from the insertion "
+                        "towards the origins; empty: from the insertion's centroid to the origins' "
+                        "centroid. Sets the collagen direction of the sheet and the reported force "
+                        "component. SPEC.md section 7.");
+    }
+
+    /// The muscle of `musculus mechanics` and its run.
+    void declare_mesh_and_run(dealii::ParameterHandler &prm, const MechanicsParameters &d)
+    {
+      using namespace dealii;
+      prm.declare_entry(
+        "Mesh",
+        entry_text(d.mesh_source),
+        Patterns::Selection("anatomy|block"),
+        "The muscle of `musculus mechanics`: anatomy = the mesh of the Anatomy subsection (a file "
+        "or "
+        "the built-in TA template); block = the generated block below (SPEC.md section 1).");
+      prm.declare_entry("Block size",
+                        entry_text(d.block_size_mm),
+                        Patterns::List(Patterns::Double(0), 3, 3),
+                        "Length, width and height of the generated muscle block (mm), used when no "
+                        "muscle mesh is given; fibres along its length.");
+      prm.declare_entry("Block elements",
+                        entry_text(d.block_elements),
+                        Patterns::List(Patterns::Integer(1, 1000), 3, 3),
+                        "Elements of the generated block along length, width, height.");
+      prm.declare_entry("Block bulge",
+                        entry_text(d.block_bulge),
+                        Patterns::Double(0, 2),
+                        "Fusiform shape of the generated block: cross-section scaled by 1 + bulge "
+                        "sin(pi x / L) (1).");
+      prm.declare_entry("End time",
+                        entry_text(d.end_time_ms),
+                        Patterns::Double(0),
+                        "End of the time series of `musculus mechanics` (ms); 0: one solve.");
+      prm.declare_entry("Time step",
+                        entry_text(d.time_step_ms),
+                        Patterns::Double(1e-6),
+                        "Mechanics increment (ms). SPEC.md section 10.");
+      prm.declare_entry(
+        "Force-length stretches",
+        entry_text(d.force_length_stretches),
+        Patterns::List(Patterns::Double(0.1, 3)),
+        "Muscle lengths relative to the rest length for the force-length study "
+        "(passive and active isometric force); empty: no study. SPEC.md section 7.");
+      prm.declare_entry(
+        "Force-length activation time",
+        entry_text(d.force_length_activation_ms),
+        Patterns::Double(0),
+        "Force-length study: at each length alpha rises from 0 to Activation over the "
+        "first quarter of this time (ms, in steps of Time step) and is held; the "
+        "active force is read at its end, then alpha falls back to 0 over the same "
+        "quarter. Time lets the force-velocity relation hold the fibres past "
+        "lambda_opt (doc/mechanics.md); 0: one static solve per length (no rate).");
     }
   } // namespace
 
   void MechanicsParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
-    using namespace dealii;
+    const MechanicsParameters defaults{};
     prm.enter_subsection("Mechanics");
-    prm.declare_entry("c1",
-                      "6.352e-10",
-                      Patterns::Double(),
-                      "Mooney-Rivlin constant c1 in S = c1 I + c2 (I1 I - C) - ... (kPa, must be > "
-                      "0). SPEC.md section 7.");
-    prm.declare_entry("c2",
-                      "3.627",
-                      Patterns::Double(),
-                      "Mooney-Rivlin constant c2 (kPa, must be > 0). SPEC.md section 7.");
-    prm.declare_entry(
-      "Sigma pass ff",
-      "0.03",
-      Patterns::Double(),
-      "Passive fibre stress scale sigma_pass^ff (MPa, > 0). SPEC.md sections 7, 8.");
-    prm.declare_entry(
-      "Sigma ten ff",
-      "0.25",
-      Patterns::Double(),
-      "Maximal active (tetanic) fibre stress sigma_ten^ff (MPa, > 0): the specific tension of "
-      "human muscle, 0.25 MPa (250 +- 19 kN/m^2, Narici, Landoni & Minetti 1992, Eur J Appl "
-      "Physiol 65:438). The seed prints 0.03 MPa (scenarios/published-parameters.prm). SPEC.md "
-      "sections 7, 8.");
-    prm.declare_entry(
-      "Optimal stretch",
-      "1",
-      Patterns::Double(),
-      "lambda_opt in x = lambda/lambda_opt of f_active (1, > 0). SPEC.md section 7.");
-    prm.declare_entry(
-      "Active force-length coefficients",
-      "-6.25, 12.5, -5.25",
-      Patterns::List(Patterns::Double(), 3, 3),
-      "a2, a1, a0 of f_active(x) = max(0, a2 x^2 + a1 x + a0) (1). SPEC.md section 7.");
-    prm.declare_entry("Active force-length range",
-                      "0.6, 1.4",
-                      Patterns::List(Patterns::Double(0), 2, 2),
-                      "f_active is zero outside xmin <= x <= xmax (1). SPEC.md section 7.");
-    prm.declare_entry("Passive force-length scale",
-                      "0.05",
-                      Patterns::Double(0),
-                      "f_passive(lambda) = scale (exp(rate (lambda - 1)) - 1) for lambda > 1 (1). "
-                      "SPEC.md section 7.");
-    prm.declare_entry("Passive force-length rate",
-                      "6.6",
-                      Patterns::Double(0),
-                      "The rate in f_passive (1). SPEC.md section 7.");
-
-    prm.declare_entry(
-      "Activation model",
-      "prescribed",
-      Patterns::Selection("prescribed|multiscale"),
-      "prescribed: S_active = alpha (sigma_ten^ff/I4) f_active a0 (x) a0 with a given alpha; "
-      "multiscale: from the cell states A_1, A_2 (SPEC.md section 8).");
-    prm.declare_entry("Activation",
-                      "1",
-                      Patterns::Double(0, 1),
-                      "Uniform prescribed activation alpha (1) when no activation table is given. "
-                      "SPEC.md section 7.");
-    prm.declare_entry("Activation table",
-                      "",
-                      Patterns::Anything(),
-                      "CSV file with columns t_ms,alpha (linear interpolation, constant beyond the "
-                      "ends); empty: constant Activation.");
-    prm.declare_entry("Troponin concentration",
-                      "140",
-                      Patterns::Double(),
-                      "c_trop = T_tot of the cell model (uM, > 0). SPEC.md section 8.");
-    prm.declare_entry("A2 max",
-                      "",
-                      Patterns::List(Patterns::Double(0)),
-                      "A_2^max per fibre type (uM), in fibre-type order (slow, fast); empty: "
-                      "computed by the coupling. SPEC.md section 8.");
-    prm.declare_entry(
-      "A2 rest",
-      "",
-      Patterns::List(Patterns::Double(0)),
-      "A_2 at rest per fibre type (uM), used with Subtract resting A2. SPEC.md section 8.");
-    prm.declare_entry("Subtract resting A2",
-                      "false",
-                      Patterns::Bool(),
-                      "Use (A_2 - A_2^rest)/(A_2^max - A_2^rest) instead of A_2/A_2^max in the "
-                      "active term. SPEC.md section 8.");
-
-    prm.declare_entry(
-      "Force-velocity",
-      "hill",
-      Patterns::Selection("hill|none"),
-      "The active stress times f_V of the fibre's stretch rate (doc/mechanics.md): hill = Hill's "
-      "hyperbola in shortening (Hill 1938), rising to Eccentric force limit in lengthening, the "
-      "rate from the previous mechanics increment (coupled runs and time series); none = no rate "
-      "dependence (SPEC.md section 7 as written). Static solves never see a rate.");
-    prm.declare_entry("Maximum shortening velocity",
-                      "10",
-                      Patterns::Double(),
-                      "v_max of the force-velocity relation (optimal fibre lengths per second, "
-                      "> 0): 10 /s, the value of musculoskeletal models of human muscle (Zajac "
-                      "1989, Crit Rev Biomed Eng 17:359).");
-    prm.declare_entry("Force-velocity curvature",
-                      "0.25",
-                      Patterns::Double(),
-                      "Hill's a / F_0 of the shortening branch (> 0; 0.25, Hill 1938, Proc R Soc "
-                      "Lond B 126:136).");
-    prm.declare_entry("Eccentric force limit",
-                      "1.8",
-                      Patterns::Double(),
-                      "The limit of f_V in fast lengthening (> 1; 1.8, Katz 1939, J Physiol "
-                      "96:45, as in Zajac 1989).");
-
-    prm.declare_entry(
-      "Global refinements",
-      "0",
-      Patterns::Integer(0, 6),
-      "Uniform refinements of the muscle mesh (each element split in 8 per refinement).");
-    prm.declare_entry(
-      "Newton tolerance",
-      "1e-10",
-      Patterns::Double(1e-16, 1e-2),
-      "Newton stops when |R_u| <= tol sigma_ref L^2 and |R_p| <= tol L^3 (sigma_ref the largest "
-      "material stress constant, L the mesh size) (1). SPEC.md section 7.");
-    prm.declare_entry("Max Newton iterations",
-                      "25",
-                      Patterns::Integer(1, 1000),
-                      "Newton iterations per load step before the step is halved.");
-    prm.declare_entry("Max step halvings",
-                      "6",
-                      Patterns::Integer(0, 30),
-                      "How often a load step that fails to converge is halved before the solve "
-                      "stops with an error.");
-    prm.declare_entry("Line search",
-                      "true",
-                      Patterns::Bool(),
-                      "Backtracking line search on the residual norm in each Newton step.");
-
-    prm.declare_entry("Prescribed displacement",
-                      "0",
-                      Patterns::Double(),
-                      "Displacement of the insertion (with end faces: of the second attachment) "
-                      "along the line of action (mm; > 0 lengthens); 0: isometric. SPEC.md section "
-                      "7.");
-    prm.declare_entry(
-      "Force transmission",
-      "tendon",
-      Patterns::Selection("tendon|rigid insertion|end faces"),
-      "How force gets from the fibres to the bones (SPEC.md section 7, doc/mechanics.md): tendon "
-      "(the default) = the origins held, "
-      "the aponeurosis and tendon an elastic membrane on the aponeurosis faces, the insertion (the "
-      "tendon's end) held; the tendon force is the reaction at the insertion. rigid insertion = "
-      "the "
-      "whole aponeurosis moves with the tendon's end (verification). end faces = the two end faces "
-      "of the long axis held (the attachments; no aponeurosis). The faces come from the Anatomy "
-      "subsection or the mesh file's physical groups.");
-    prm.declare_entry(
-      "Aponeurosis thickness",
-      "1",
-      Patterns::Double(),
-      "Thickness t of the aponeurosis and tendon sheet (mm, > 0); its stiffness per "
-      "width is t times the moduli. SPEC.md section 7.");
-    prm.declare_entry(
-      "Tendon modulus",
-      "1200",
-      Patterns::Double(),
-      "Young's modulus Y_t of the sheet's collagen along the tendon's line of action "
-      "(MPa, > 0): human tibialis anterior tendon 1.2 GPa at maximal load (Maganaris "
-      "& Paul 1999, J Physiol 521:307). SPEC.md section 7.");
-    prm.declare_entry(
-      "Aponeurosis sheet modulus",
-      "12",
-      Patterns::Double(),
-      "Isotropic in-plane modulus Y_s of the sheet across the collagen and in shear "
-      "(MPa, > 0; a choice: 1 % of the tendon modulus). SPEC.md section 7.");
-    prm.declare_entry("Tendon line of action",
-                      "",
-                      Patterns::List(Patterns::Double(), 0, 3),
-                      "Unit vector (x, y, z) of the tendon's line of action, from the insertion "
-                      "towards the origins; empty: from the insertion's centroid to the origins' "
-                      "centroid. Sets the collagen direction of the sheet and the reported force "
-                      "component. SPEC.md section 7.");
-
-    prm.declare_entry(
-      "Mesh",
-      "anatomy",
-      Patterns::Selection("anatomy|block"),
-      "The muscle of `musculus mechanics`: anatomy = the mesh of the Anatomy subsection (a file or "
-      "the built-in TA template); block = the generated block below (SPEC.md section 1).");
-    prm.declare_entry("Block size",
-                      "40, 10, 10",
-                      Patterns::List(Patterns::Double(0), 3, 3),
-                      "Length, width and height of the generated muscle block (mm), used when no "
-                      "muscle mesh is given; fibres along its length.");
-    prm.declare_entry("Block elements",
-                      "4, 1, 1",
-                      Patterns::List(Patterns::Integer(1, 1000), 3, 3),
-                      "Elements of the generated block along length, width, height.");
-    prm.declare_entry("Block bulge",
-                      "0",
-                      Patterns::Double(0, 2),
-                      "Fusiform shape of the generated block: cross-section scaled by 1 + bulge "
-                      "sin(pi x / L) (1).");
-
-    prm.declare_entry("End time",
-                      "0",
-                      Patterns::Double(0),
-                      "End of the time series of `musculus mechanics` (ms); 0: one solve.");
-    prm.declare_entry("Time step",
-                      "1",
-                      Patterns::Double(1e-6),
-                      "Mechanics increment (ms). SPEC.md section 10.");
-    prm.declare_entry("Force-length stretches",
-                      "",
-                      Patterns::List(Patterns::Double(0.1, 3)),
-                      "Muscle lengths relative to the rest length for the force-length study "
-                      "(passive and active isometric force); empty: no study. SPEC.md section 7.");
-    prm.declare_entry(
-      "Force-length activation time",
-      "200",
-      Patterns::Double(0),
-      "Force-length study: at each length alpha rises from 0 to Activation over the "
-      "first quarter of this time (ms, in steps of Time step) and is held; the "
-      "active force is read at its end, then alpha falls back to 0 over the same "
-      "quarter. Time lets the force-velocity relation hold the fibres past "
-      "lambda_opt (doc/mechanics.md); 0: one static solve per length (no rate).");
+    declare_material(prm, defaults);
+    declare_activation(prm, defaults);
+    declare_solver(prm, defaults);
+    declare_force_transmission(prm, defaults);
+    declare_mesh_and_run(prm, defaults);
     prm.leave_subsection();
   }
 
@@ -259,13 +280,9 @@ namespace musculus::mechanics
     max_shortening_velocity    = prm.get_double("Maximum shortening velocity");
     force_velocity_curvature   = prm.get_double("Force-velocity curvature");
     eccentric_force_limit      = prm.get_double("Eccentric force limit");
-    activation_model           = prm.get("Activation model");
     alpha                      = prm.get_double("Activation");
     activation_table           = prm.get("Activation table");
     c_trop_uM                  = prm.get_double("Troponin concentration");
-    A2_max_uM                  = doubles(prm.get("A2 max"));
-    A2_rest_uM                 = doubles(prm.get("A2 rest"));
-    subtract_rest_A2           = prm.get_bool("Subtract resting A2");
     refinements                = prm.get_integer("Global refinements");
     newton_tolerance           = prm.get_double("Newton tolerance");
     max_newton_iterations      = prm.get_integer("Max Newton iterations");

@@ -12,6 +12,9 @@ namespace musculus::mechanics
    * Newton solver, the boundary conditions, the generated test block and the run of `musculus
    * mechanics`. Material constants are read in the units SPEC.md quotes them in (c1, c2 in kPa;
    * fibre stresses in MPa) and converted to MPa in one place, MaterialConstants::from().
+   *
+   * The initializers below are the only place a default is written: declare_parameters() declares
+   * every entry with the value of a default-constructed MechanicsParameters.
    */
   struct MechanicsParameters
   {
@@ -32,14 +35,9 @@ namespace musculus::mechanics
     double eccentric_force_limit    = 1.8;    ///< f_V in fast lengthening
 
     // Activation (SPEC.md sections 7, 8)
-    std::string activation_model =
-      "prescribed";                 ///< "prescribed" (alpha) or "multiscale" (A_1, A_2)
-    double alpha = 1.0;             ///< uniform activation in [0,1]
-    std::string activation_table;   ///< CSV t_ms,alpha (empty: constant alpha)
-    double c_trop_uM = 140.0;       ///< total troponin (uM)
-    std::vector<double> A2_max_uM;  ///< A_2^max per fibre type (uM)
-    std::vector<double> A2_rest_uM; ///< A_2^rest per fibre type (uM)
-    bool subtract_rest_A2 = false;  ///< use (A_2-A_2^rest)/(A_2^max-A_2^rest)
+    double alpha = 1.0;           ///< uniform activation in [0,1]
+    std::string activation_table; ///< CSV t_ms,alpha (empty: constant alpha)
+    double c_trop_uM = 140.0;     ///< total troponin (uM), of the multi-scale law
 
     // Solver
     unsigned int refinements           = 0;

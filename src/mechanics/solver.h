@@ -57,8 +57,6 @@ namespace musculus::mechanics
     unsigned int max_newton_iterations = 25;
     unsigned int max_step_halvings     = 6;
     bool line_search                   = true;
-    bool chord_steps                   = false;   ///< see QuasiStaticSolver::solve()
-    std::ostream *log                  = nullptr; ///< Newton progress (rank 0), not owned
 
     static SolverSettings from(const MechanicsParameters &parameters);
   };
@@ -206,10 +204,7 @@ namespace musculus::mechanics
      *
      * When the last two solves converged with the same boundary conditions, Newton starts from the
      * extrapolation u_n + (u_n - u_{n-1}) of their results if its residual is smaller than that of
-     * u_n (so the Newton path, not the tolerance, depends on the solves before). With
-     * SolverSettings::chord_steps, a full Newton step that reduced the scaled residual 100-fold is
-     * followed by steps with the same factorized Jacobian while each reduces it ten-fold: faster,
-     * but the result is then converged to about the tolerance instead of far beyond it.
+     * u_n (so the Newton path, not the tolerance, depends on the solves before).
      */
     void solve();
 
@@ -228,7 +223,7 @@ namespace musculus::mechanics
 
     /// Scaled residual norms of the accepted iterates of the last solve() (all its load steps).
     const std::vector<double> &residual_history() const;
-    /// Linear solves (Newton and chord steps) of the last solve().
+    /// Newton steps (linear solves) of the last solve().
     unsigned int n_newton_iterations() const;
 
     /// The force the muscle exerts on supports 0 and 1 at the current state (see AttachmentForce).

@@ -1,5 +1,6 @@
 musculus_add_test(test_mechanics
-  SOURCES material_test.cc material_ad_test.cc solver_test.cc force_transmission_test.cc
+  SOURCES material_test.cc material_ad_test.cc parameters_test.cc solver_test.cc
+    force_transmission_test.cc
   LIBS musculus::mechanics
   LABELS verification quick
   MPI)

@@ -31,7 +31,7 @@ TEST(MechanicsConvergence, AttachmentForceConvergesUnderRefinement)
       MaterialConstants constants = MaterialConstants::from(MechanicsParameters());
       constants.sigma_ten         = 0.03;
       QuasiStaticSolver solver(mesh, constants, settings);
-      solver.set_uniform_activation(ActiveState{0.3, 0, 0, 0});
+      solver.set_uniform_activation(ActiveState{0.3});
       solver.solve();
       const auto f = solver.attachment_forces();
       force.push_back(f[0].along_line);

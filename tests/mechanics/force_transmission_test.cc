@@ -200,7 +200,7 @@ TEST(ForceTransmission, StiffLayerAddsItsAnalyticMembraneForce)
           DirichletCondition{id, {{true, true, true}}, [H](const Point<3> &X) { return H * X; }});
       solver.set_dirichlet_conditions(all);
       solver.set_pressure_pin(0.01);
-      solver.set_uniform_activation(ActiveState{0.0, 0, 0, 0});
+      solver.set_uniform_activation(ActiveState{0.0});
       solver.solve();
       force_x[layer] = solver.boundary_force(layer ? 1 : second_attachment_id)[0];
       if (layer)
@@ -243,7 +243,7 @@ TEST(ForceTransmission, UnipennateBlockWithRigidInsertionGivesSigmaPcsaCos)
   s.line_of_action          = Tensor<1, 3>({-1.0, 0.0, 0.0});
   const MaterialConstants c = muscle_constants();
   QuasiStaticSolver solver(mesh, c, s);
-  solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+  solver.set_uniform_activation(ActiveState{alpha});
   solver.solve();
   const auto f         = solver.attachment_forces();
   const double pcsa    = L * W * std::sin(theta);
@@ -289,7 +289,7 @@ TEST(ForceTransmission, BipennateBlockWithElasticTendonDeliversTheFibreForce)
         s.transmission = mode;
         QuasiStaticSolver solver(mesh, c, s);
         EXPECT_TRUE(approx(solver.line_of_action()[0], -1.0, 1e-12));
-        solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+        solver.set_uniform_activation(ActiveState{alpha});
         solver.solve();
         const auto f         = solver.attachment_forces();
         const double expects = 2 * c.sigma_ten * alpha * pcsa * std::cos(theta);
@@ -309,7 +309,7 @@ TEST(ForceTransmission, BipennateBlockWithElasticTendonDeliversTheFibreForce)
   soft.transmission          = ForceTransmission::tendon;
   soft.aponeurosis.thickness = 1e-6;
   QuasiStaticSolver solver(mesh, c, soft);
-  solver.set_uniform_activation(ActiveState{0.05, 0, 0, 0});
+  solver.set_uniform_activation(ActiveState{0.05});
   solver.solve();
   const double expects = 2 * c.sigma_ten * 0.05 * pcsa * std::cos(theta);
   EXPECT_LT(solver.attachment_forces()[0].along_line, 0.5 * expects);

@@ -36,17 +36,19 @@ namespace
     MaterialConstants c = MaterialConstants::from(MechanicsParameters());
     c.c1                = 2e-3; // make the c1 terms visible (the default is 6e-13 MPa)
     c.multiscale        = multiscale;
-    c.A2_max            = {50.0, 60.0};
     return c;
   }
 
+  /// The cell states of the multi-scale cases: A_1, A_2 (uM) of the fast type (A_2^max = 60 uM).
+  constexpr double A_1 = 10.0, A_2 = 30.0, A2_max = 60.0;
+
   /// T of SPEC.md sections 7, 8, written from SPEC.md: alpha sigma_ten, or (A_1 + A_2)/c_trop
   /// sigma_pass + A_2/A_2^max sigma_ten.
-  double spec_active_stress(const MaterialConstants &c, const ActiveState &s)
+  double spec_active_stress(const MaterialConstants &c, const double alpha)
   {
     if (!c.multiscale)
-      return s.alpha * c.sigma_ten;
-    return (s.A_1 + s.A_2) / c.c_trop * c.sigma_pass + s.A_2 / c.A2_max[s.fibre_type] * c.sigma_ten;
+      return alpha * c.sigma_ten;
+    return (A_1 + A_2) / c.c_trop * c.sigma_pass + A_2 / A2_max * c.sigma_ten;
   }
 
   template <typename Number>
@@ -272,9 +274,10 @@ namespace
                   C +=
                     (stretch * stretch - 1.0) * dealii::symmetrize(dealii::outer_product(a0, a0));
                 }
-              const ActiveState active{0.7, 10.0, 30.0, 1};
+              // What the coupling gives the law: A_1 + A_2 and A_2 / A_2^max.
+              const ActiveState active{0.7, A_1 + A_2, A_2 / A2_max};
               const double p  = 0.003;
-              const double T  = spec_active_stress(c, active);
+              const double T  = spec_active_stress(c, 0.7);
               const auto hand = material.evaluate(C, a0, p, active);
               double S_scale = 0, dS_scale = 0;
               for (unsigned int i = 0; i < 3; ++i)

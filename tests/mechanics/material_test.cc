@@ -21,9 +21,18 @@ namespace
     c.c1                = 2e-3; // make the c1 terms visible (the default is 6e-13 MPa)
     c.sigma_ten         = 0.03; // the printed value (the default is 0.25 MPa)
     c.multiscale        = multiscale;
-    c.A2_max            = {50.0, 60.0};
-    c.A2_rest           = {1.0, 2.0};
     return c;
+  }
+
+  /// The active state the coupling gives the law (SPEC.md section 8) for cell states A_1, A_2 (uM)
+  /// of a fibre type with A_2^max and A_2^rest (0: no resting A_2 subtracted).
+  ActiveState multiscale_state(const double alpha,
+                               const double A_1,
+                               const double A_2,
+                               const double A2_max,
+                               const double A2_rest = 0.0)
+  {
+    return {alpha, A_1 + A_2, (A_2 - A2_rest) / (A2_max - A2_rest)};
   }
 
   SymmetricTensor<2, 3> random_C(std::mt19937 &rng, const double amplitude)
@@ -162,9 +171,7 @@ TEST(MechanicsMaterial, TangentMatchesFiniteDifferences)
             const double rate = std::array<double, 3>{{0.0, -0.004, 0.004}}[sample / 3];
             const StretchHistory history =
               sample < 3 ? StretchHistory{} : StretchHistory{stretch - rate, 1e-3};
-            MaterialConstants c = constants(multiscale);
-            c.subtract_rest_A2  = sample % 3 == 2;
-            const MuscleMaterial material(c);
+            const MuscleMaterial material(constants(multiscale));
             SymmetricTensor<2, 3> C = random_C(rng, 0.05);
             Tensor<1, 3> a0;
             if (with_fibre)
@@ -173,7 +180,9 @@ TEST(MechanicsMaterial, TangentMatchesFiniteDifferences)
                 // Scale C along the fibre so that lambda is near the wanted stretch.
                 C += (stretch * stretch - 1.0) * dealii::symmetrize(dealii::outer_product(a0, a0));
               }
-            ActiveState active{0.7, 10.0, 30.0, 1};
+            // The fast type (A_2^max 60 uM), every third sample with A_2^rest = 2 uM subtracted.
+            const ActiveState active =
+              multiscale_state(0.7, 10.0, 30.0, 60.0, sample % 3 == 2 ? 2.0 : 0.0);
             const double p = 0.003;
             const auto st  = material.evaluate(C, a0, p, active, history);
             const double h = 1e-6;
@@ -205,13 +214,14 @@ TEST(MechanicsMaterial, TangentMatchesFiniteDifferences)
 // If this fails, the multi-scale active stress of SPEC.md section 8 is assembled wrongly.
 TEST(MechanicsMaterial, MultiscaleActiveStress)
 {
-  MaterialConstants c = constants(true);
-  const MuscleMaterial m(c);
-  const ActiveState s{0.0, 14.0, 25.0, 0};
-  EXPECT_TRUE(approx(m.active_stress(s), (14.0 + 25.0) / 140.0 * 0.03 + 25.0 / 50.0 * 0.03, 1e-15));
-  c.subtract_rest_A2 = true;
-  const MuscleMaterial r(c);
-  EXPECT_TRUE(approx(r.active_stress(s), (14.0 + 25.0) / 140.0 * 0.03 + 24.0 / 49.0 * 0.03, 1e-15));
+  const MuscleMaterial m(constants(true));
+  // A_1 = 14, A_2 = 25 uM of a type with A_2^max = 50 uM, without and with A_2^rest = 1 uM.
+  EXPECT_TRUE(approx(m.active_stress(multiscale_state(0.0, 14.0, 25.0, 50.0)),
+                     (14.0 + 25.0) / 140.0 * 0.03 + 25.0 / 50.0 * 0.03,
+                     1e-15));
+  EXPECT_TRUE(approx(m.active_stress(multiscale_state(0.0, 14.0, 25.0, 50.0, 1.0)),
+                     (14.0 + 25.0) / 140.0 * 0.03 + 24.0 / 49.0 * 0.03,
+                     1e-15));
 }
 
 // If this fails, a non-positive material constant would be accepted silently.

@@ -39,7 +39,7 @@ namespace
     const unsigned int n_steps = 200;
     for (unsigned int step = 1; step <= n_steps; ++step)
       {
-        solver.set_uniform_activation(ActiveState{alpha * std::min(1.0, step / 50.0), 0, 0, 0});
+        solver.set_uniform_activation(ActiveState{alpha * std::min(1.0, step / 50.0)});
         solver.solve();
         iterations += solver.n_newton_iterations();
         most = std::max(most, solver.n_newton_iterations());

@@ -93,7 +93,7 @@ TEST(MechanicsSolver, UniaxialStretchMatchesAnalyticNominalStress)
           tight.newton_tolerance = 1e-13;
           QuasiStaticSolver solver(mesh, c, tight);
           uniaxial_conditions(solver, lambda);
-          solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+          solver.set_uniform_activation(ActiveState{alpha});
           solver.solve();
           const ForceLength fl;
           double P = c.c1 * (lambda - 1 / (lambda * lambda)) + c.c2 * (1 - std::pow(lambda, -3));
@@ -139,7 +139,7 @@ TEST(MechanicsSolver, ForceVelocityInAUniaxialRamp)
              lambda;
   };
   QuasiStaticSolver solver(mesh, c, tight);
-  solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+  solver.set_uniform_activation(ActiveState{alpha});
   uniaxial_conditions(solver, 1.0);
   solver.solve(); // static: no time step yet
   EXPECT_TRUE(approx(solver.attachment_forces()[1].along_line, nominal(1.0, 1.0), 1e-11, 1e-9));
@@ -161,7 +161,7 @@ TEST(MechanicsSolver, ForceVelocityInAUniaxialRamp)
       else
         {
           QuasiStaticSolver restored(mesh, c, tight);
-          restored.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+          restored.set_uniform_activation(ActiveState{alpha});
           uniaxial_conditions(restored, 1.01);
           restored.restore_state(saved); // with the time step it was saved with
           EXPECT_TRUE(approx(restored.attachment_forces()[1].along_line,
@@ -238,7 +238,7 @@ TEST(MechanicsSolver, FullActivationForceAndZeroForce)
   EXPECT_LT(forces[0].magnitude, 1e-13);
   EXPECT_LT(forces[1].magnitude, 1e-13);
 
-  solver.set_uniform_activation(ActiveState{1.0, 0, 0, 0});
+  solver.set_uniform_activation(ActiveState{1.0});
   solver.solve();
   forces                = solver.attachment_forces();
   const double expected = 0.03 * ForceLength().active(1.0) * 80.0;
@@ -272,7 +272,7 @@ TEST(MechanicsSolver, VolumeConservedUnderFullActivation)
   for (unsigned int r = 0; r < 2; ++r)
     {
       QuasiStaticSolver solver(mesh, default_constants(), settings(r));
-      solver.set_uniform_activation(ActiveState{1.0, 0, 0, 0});
+      solver.set_uniform_activation(ActiveState{1.0});
       solver.solve();
       double deformed = 0, sum2 = 0, V = 0;
       interior[r]       = 0;
@@ -350,7 +350,7 @@ TEST(MechanicsSolver, NewtonConvergesQuadratically)
       s.newton_tolerance = 1e-13;
       QuasiStaticSolver solver(mesh, default_constants(), s);
       solver.set_attachment_displacement(displacement);
-      solver.set_uniform_activation(ActiveState{alpha, 0, 0, 0});
+      solver.set_uniform_activation(ActiveState{alpha});
       solver.solve();
       std::cout << "displacement " << displacement << " mm, alpha " << alpha << ", "
                 << solver.residual_history().size() << " Newton iterations; ";
