@@ -86,10 +86,12 @@ namespace musculus::mechanics
         Patterns::Anything(),
         "CSV file with columns t_ms,alpha (linear interpolation, constant beyond the "
         "ends); empty: constant Activation.");
-      prm.declare_entry("Troponin concentration",
-                        entry_text(d.c_trop_uM),
-                        Patterns::Double(),
-                        "c_trop = T_tot of the cell model (uM, > 0). SPEC.md section 8.");
+      prm.declare_entry(
+        "Troponin concentration",
+        entry_text(d.c_trop_uM),
+        Patterns::Double(),
+        "c_trop = T_tot of the cell model, in the multi-scale active stress of the coupled run "
+        "(uM, > 0). SPEC.md section 8.");
       prm.declare_entry(
         "Force-velocity",
         entry_text(d.force_velocity),

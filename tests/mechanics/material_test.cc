@@ -106,7 +106,7 @@ TEST(MechanicsMaterial, ForceVelocityScalesTheActiveStress)
   const double lambda     = 1.05;
   SymmetricTensor<2, 3> C = dealii::unit_symmetric_tensor<3>();
   C[1][1]                 = lambda * lambda;
-  const ActiveState active{0.6, 0, 0, 0};
+  const ActiveState active{0.6};
   const double dt = 2e-3, lambda_n = 1.07; // shortening at 10 /s = 0.909 v_max at lambda_opt 1.1
   const auto fast  = material.evaluate(C, a0, 0.0, active, StretchHistory{lambda_n, dt});
   const auto still = material.evaluate(C, a0, 0.0, active);
