@@ -1,7 +1,6 @@
 #pragma once
 
 #include "anatomy/muscle_mesh.h"
-#include "geometry/triquadratic.h"
 
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
@@ -11,19 +10,6 @@
 
 namespace musculus::mechanics
 {
-  /// The tri-quadratic map x(xi) of @p element (geometry::map_to_physical of its nodes).
-  inline dealii::Point<3> element_point(const anatomy::Element &element, const dealii::Point<3> &xi)
-  {
-    return geometry::map_to_physical(element.nodes, xi);
-  }
-
-  /// Its Jacobian dx/dxi (column d = dx/dxi_d): geometry::jacobian.
-  inline dealii::Tensor<2, 3> element_jacobian(const anatomy::Element &element,
-                                               const dealii::Point<3> &xi)
-  {
-    return geometry::jacobian(element.nodes, xi);
-  }
-
   /**
    * A MuscleMesh made from a deal.II generated box [0, size] with @p n_elements per direction
    * (GridGenerator::subdivided_hyper_rectangle, colorized: boundary ids 0..5 for x-, x+, y-, y+,

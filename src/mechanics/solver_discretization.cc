@@ -1,5 +1,6 @@
 // The discretization of QuasiStaticSolver: the mesh copied and checked, the exact tri-quadratic
 // mapping, the DoFs, the reference geometry at the Gauss points and the end-face attachments.
+#include "geometry/triquadratic.h"
 #include "io/input_error.h"
 #include "mechanics/geometry.h"
 #include "mechanics/solver_impl.h"
@@ -234,7 +235,7 @@ namespace musculus::mechanics
       const SubBox box = sub_box(cell);
       std::vector<Point<3>> points(unit.size());
       for (unsigned int i = 0; i < unit.size(); ++i)
-        points[i] = element_point(elements[box.coarse], element_xi(box, unit[i]));
+        points[i] = geometry::map_to_physical(elements[box.coarse].nodes, element_xi(box, unit[i]));
       return points;
     });
   }
@@ -297,7 +298,7 @@ namespace musculus::mechanics
               Tensor<1, 3> a;
               if (element.fibre.is_muscle())
                 {
-                  a = transpose(element_jacobian(element, g.xi))[element.fibre.axis];
+                  a = transpose(geometry::jacobian(element.nodes, g.xi))[element.fibre.axis];
                   a /= a.norm();
                   if (element.fibre.reversed)
                     a = -a;

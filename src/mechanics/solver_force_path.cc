@@ -1,6 +1,7 @@
 // The force path of QuasiStaticSolver (SPEC.md section 7): the supports (insertion and origins)
 // with their DoFs, centroids and sizes, the tendon's line of action and the quadrature points of
 // the aponeurosis membrane.
+#include "geometry/triquadratic.h"
 #include "io/input_error.h"
 #include "mechanics/geometry.h"
 #include "mechanics/solver_impl.h"
@@ -46,10 +47,10 @@ namespace musculus::mechanics
       for (unsigned int q = 0; q < rule.size(); ++q)
         {
           const Point<3> xi    = face_point(face, rule.point(q)[0], rule.point(q)[1]);
-          const Tensor<2, 3> J = element_jacobian(element, xi);
+          const Tensor<2, 3> J = geometry::jacobian(element.nodes, xi);
           const double dA      = cross_product_3d(transpose(J)[a], transpose(J)[b]).norm();
           area += rule.weight(q) * dA;
-          moment += rule.weight(q) * dA * element_point(element, xi);
+          moment += rule.weight(q) * dA * geometry::map_to_physical(element.nodes, xi);
         }
       return {area, moment};
     }
@@ -68,9 +69,9 @@ namespace musculus::mechanics
           xi[f / 2]       = f % 2;
           xi[g / 2]       = g % 2;
           xi[along]       = rule.point(q)[0];
-          const double dl = transpose(element_jacobian(element, xi))[along].norm();
+          const double dl = transpose(geometry::jacobian(element.nodes, xi))[along].norm();
           length += rule.weight(q) * dl;
-          moment += rule.weight(q) * dl * element_point(element, xi);
+          moment += rule.weight(q) * dl * geometry::map_to_physical(element.nodes, xi);
         }
       return {length, moment};
     }
