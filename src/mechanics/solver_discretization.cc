@@ -2,7 +2,6 @@
 // mapping, the DoFs, the reference geometry at the Gauss points and the end-face attachments.
 #include "geometry/triquadratic.h"
 #include "io/input_error.h"
-#include "mechanics/geometry.h"
 #include "mechanics/solver_impl.h"
 
 #include <deal.II/base/geometry_info.h>

@@ -3,7 +3,6 @@
 // the aponeurosis membrane.
 #include "geometry/triquadratic.h"
 #include "io/input_error.h"
-#include "mechanics/geometry.h"
 #include "mechanics/solver_impl.h"
 
 #include <deal.II/base/geometry_info.h>
