@@ -14,7 +14,7 @@ namespace musculus
       dealii::Patterns::Integer(0),
       "The one seed behind every random choice: the MU territories and each MU's "
       "firing-time variability draw from their own streams derived from it "
-      "(src/anatomy/random_seed.h), so the same seed and inputs give the same outputs "
+      "(src/random/seed.h), so the same seed and inputs give the same outputs "
       "whatever the number of threads or processes. SPEC.md sections 3 and 6.");
     prm.declare_entry(
       "Threads",
