@@ -9,6 +9,7 @@
  * BM_ShortenRhsBatch rhs/s divided by BM_ShortenRhsScalar rhs/s.
  */
 #include "cell/cell_model.h"
+#include "cell/cell_model_factory.h"
 #include "cell/integrators.h"
 #include "cell/shorten_2007.h"
 

@@ -4,6 +4,7 @@
  */
 #include "app/commands.h"
 #include "cell/cell_model.h"
+#include "cell/cell_model_factory.h"
 #include "cell/cellml/cellml_cell_model.h"
 #include "cell/integrators.h"
 #include "io/csv.h"

@@ -1,5 +1,6 @@
 add_library(musculus_cell STATIC
   cell_model.cc
+  cell_model_factory.cc
   fast_scheme.cc
   hodgkin_huxley_1952.cc
   integrators.cc

@@ -137,13 +137,4 @@ namespace musculus::cell
   protected:
     OwnStimulus own_stimulus = OwnStimulus::none;
   };
-
-  /// The names make_cell_model() accepts: "shorten-fast", "shorten-slow", "hodgkin-huxley".
-  std::vector<std::string> cell_model_names();
-
-  /**
-   * A new cell model by name (see cell_model_names()), with its published parameters and the own
-   * stimulus none. Throws InputError listing the valid names for an unknown name.
-   */
-  std::unique_ptr<CellModel> make_cell_model(const std::string &name);
 } // namespace musculus::cell

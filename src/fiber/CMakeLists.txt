@@ -4,6 +4,7 @@ add_library(musculus_fiber STATIC
   fibre.cc
   fibre_group.cc
   fibre_type.cc
+  latent_blocks.cc
   parameters.cc
   reference_integrator.cc
   upstroke.cc

@@ -3,13 +3,13 @@
 #include "cell/integrators.h"
 #include "fiber/reference_integrator.h"
 #include "io/input_error.h"
+#include "io/number_format.h"
 
 #include <algorithm>
 #include <cmath>
 #include <istream>
 #include <limits>
 #include <ostream>
-#include <sstream>
 
 namespace musculus::fiber
 {
@@ -17,11 +17,10 @@ namespace musculus::fiber
   {
     constexpr unsigned int lanes = cell::Batch::size;
 
+    /// Numbers in messages, as an ostream prints them.
     std::string number(const double x)
     {
-      std::ostringstream s;
-      s << x;
-      return s.str();
+      return io::format_number(x);
     }
   } // namespace
 
@@ -99,35 +98,7 @@ namespace musculus::fiber
     ap_armed.assign(n, 1);
     v_old.resize(n_padded);
     work.resize(n_padded);
-    // Blocks mirror each other about the midpoint (a central block, then block_size nodes
-    // outwards), so that latent blocks keep the propagation symmetric.
-    const unsigned int half = n / 2;
-    if (n <= 2 * block_size)
-      block_begin = {0, n};
-    else
-      {
-        const unsigned int centre_begin = half - block_size / 2,
-                           centre_end   = n - half + block_size / 2;
-        for (unsigned int b = centre_begin; b > 0; b = b > block_size ? b - block_size : 0)
-          block_begin.push_back(b);
-        block_begin.push_back(0);
-        std::reverse(block_begin.begin(), block_begin.end());
-        for (unsigned int e = centre_end; e < n; e += block_size)
-          block_begin.push_back(e);
-        block_begin.push_back(n);
-      }
-    n_blocks = static_cast<unsigned int>(block_begin.size()) - 1;
-    // The relaxed initial state is at rest: every block starts latent (the first step's change of
-    // V wakes any that is not).
-    block_latent.assign(n_blocks, multirate());
-    block_stimulated.assign(n_blocks, 0);
-    for (unsigned int b = 0; b < n_blocks; ++b)
-      for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
-        if (stimulus_weight[i] != 0)
-          block_stimulated[b] = 1;
-    block_pending.assign(n_blocks, 0.0);
-    block_span.assign(n_blocks, 0.0);
-    block_rate.assign(n_blocks, 0.0);
+    blocks = LatentBlocks(n, stimulus_weight, multirate());
   }
 
   Fibre::~Fibre()                            = default;
@@ -327,7 +298,7 @@ namespace musculus::fiber
         if (stim)
           uniform = false;
         std::copy(V, V + n, v_old.begin());
-        std::fill(block_span.begin(), block_span.end(), 0.0);
+        blocks.start_step();
         if (num.splitting == Splitting::strang)
           {
             cell_step(t, 0.5 * h, stim);
@@ -339,14 +310,14 @@ namespace musculus::fiber
             cell_step(t, h, stim);
             diffusion_step(h);
           }
-        for (unsigned int b = 0; b < n_blocks; ++b)
+        for (unsigned int b = 0; b < blocks.n_blocks(); ++b)
           {
-            // A latent block that caught up changed by block_span of reaction in this step: its
+            // A latent block that caught up changed by its span of reaction in this step: its
             // rate of change is that over the longer span (dividing by h would show a catch-up as
             // a spurious upstroke to the detectors).
-            const double span = std::max(h, block_span[b]);
+            const double span = std::max(h, blocks.span_of(b));
             double max_slope  = 0;
-            for (unsigned int i = block_begin[b]; i < block_begin[b + 1]; ++i)
+            for (unsigned int i = blocks.begin(b); i < blocks.end(b); ++i)
               {
                 const double slope = (V[i] - v_old[i]) / span;
                 if (!std::isfinite(slope))
@@ -356,9 +327,12 @@ namespace musculus::fiber
                 detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
                 max_slope = std::max(max_slope, std::abs(slope));
               }
-            block_rate[b] = max_slope;
+            blocks.set_rate(b, max_slope);
           }
-        classify_blocks();
+        last_max_slope = blocks.classify(multirate(),
+                                         num.rest_threshold,
+                                         num.upstroke_threshold,
+                                         stats.latent_node_steps);
         count_action_potentials();
         t += h;
         ++stats.steps;
@@ -375,25 +349,6 @@ namespace musculus::fiber
   {
     const NumericalSettings &num = fibre_spec.numerics;
     return num.rest_time_step > num.time_step * (1 + 1e-9);
-  }
-
-  void Fibre::classify_blocks()
-  {
-    const bool mr                = multirate();
-    last_max_slope               = *std::max_element(block_rate.begin(), block_rate.end());
-    const NumericalSettings &num = fibre_spec.numerics;
-    for (unsigned int b = 0; b < n_blocks; ++b)
-      {
-        // Next to an upstroke (a neighbour faster than the upstroke threshold) a block wakes
-        // before the foot of the action potential reaches it: a latent block would let V rise
-        // by diffusion for up to Rest time step without its sodium current, and the front would
-        // cross the block boundary in steps (seen as double upstrokes there at Rest threshold 5).
-        const bool near_upstroke = (b > 0 && block_rate[b - 1] > num.upstroke_threshold) ||
-                                   (b + 1 < n_blocks && block_rate[b + 1] > num.upstroke_threshold);
-        block_latent[b] = mr && block_rate[b] < num.rest_threshold && !near_upstroke;
-        if (block_latent[b])
-          stats.latent_node_steps += block_begin[b + 1] - block_begin[b];
-      }
   }
 
   std::string Fibre::step_advice() const
@@ -426,20 +381,18 @@ namespace musculus::fiber
 
   void Fibre::catch_up(const unsigned int b, const double t_end)
   {
-    const double pending = block_pending[b];
+    const double pending = blocks.take_pending(b);
     if (pending <= 0)
       return;
-    const unsigned int begin = block_begin[b], end = block_begin[b + 1];
+    const unsigned int begin = blocks.begin(b), end = blocks.end(b);
     // Latent blocks carry no stimulus (cell_step wakes stimulated blocks first).
     std::fill(i_app.begin() + begin, i_app.begin() + end, 0.0);
     react(begin, end, t_end - pending, pending, fibre_spec.numerics.rest_time_step);
-    block_span[b] += pending;
-    block_pending[b] = 0;
   }
 
   void Fibre::catch_up_all()
   {
-    for (unsigned int b = 0; b < n_blocks; ++b)
+    for (unsigned int b = 0; b < blocks.n_blocks(); ++b)
       catch_up(b, t);
   }
 
@@ -474,13 +427,12 @@ namespace musculus::fiber
     // Catch-up times lie on the grid k H (so that increments ending on it equal one call), or
     // after H of accumulated time when stimulus edges moved the steps off the grid.
     const bool on_grid = std::abs(end / H - std::round(end / H)) < 1e-6;
-    for (unsigned int b = 0; b < n_blocks; ++b)
+    for (unsigned int b = 0; b < blocks.n_blocks(); ++b)
       {
-        const unsigned int begin = block_begin[b], stop = block_begin[b + 1];
-        if (block_latent[b] && !(stimulus && block_stimulated[b]))
+        const unsigned int begin = blocks.begin(b), stop = blocks.end(b);
+        if (blocks.defers(b, stimulus))
           {
-            block_pending[b] += dt;
-            if (on_grid || block_pending[b] >= H * (1 - 1e-6))
+            if (blocks.defer(b, dt, on_grid, H))
               catch_up(b, end);
             continue;
           }
@@ -488,7 +440,7 @@ namespace musculus::fiber
         for (unsigned int i = begin; i < stop; ++i)
           i_app[i] = i_stim * stimulus_weight[i];
         react(begin, stop, time, dt, num.cell_time_step);
-        block_span[b] += dt;
+        blocks.add_span(b, dt);
       }
   }
 
@@ -501,6 +453,29 @@ namespace musculus::fiber
                      theta,
                      y.data() + std::size_t(v_index) * n_padded,
                      work.data());
+  }
+
+  void Fibre::record_sample(const double t_sample,
+                            const double *V,
+                            const double *dV_dt,
+                            const unsigned int stride)
+  {
+    const double threshold = fibre_spec.numerics.upstroke_threshold;
+    for (unsigned int i = 0; i < n; ++i)
+      detectors[i].add_sample(t_sample, dV_dt[std::size_t(i) * stride], threshold);
+    double *v = y.data() + std::size_t(v_index) * n_padded;
+    for (unsigned int i = 0; i < n; ++i)
+      v[i] = V[std::size_t(i) * stride];
+    count_action_potentials();
+    ++stats.steps;
+  }
+
+  void Fibre::set_states(const double time, const double *states)
+  {
+    for (unsigned int i = 0; i < n; ++i)
+      for (unsigned int s = 0; s < ns; ++s)
+        y[std::size_t(s) * n_padded + i] = states[std::size_t(i) * ns + s];
+    t = time;
   }
 
   void Fibre::save(std::ostream &out) const
@@ -517,8 +492,7 @@ namespace musculus::fiber
       d.save(out);
     out.write(reinterpret_cast<const char *>(ap_count.data()), n * sizeof(unsigned int));
     out.write(reinterpret_cast<const char *>(ap_armed.data()), n);
-    out.write(reinterpret_cast<const char *>(block_latent.data()), n_blocks);
-    out.write(reinterpret_cast<const char *>(block_pending.data()), n_blocks * sizeof(double));
+    blocks.save(out);
   }
 
   void Fibre::load(std::istream &in)
@@ -543,8 +517,7 @@ namespace musculus::fiber
       d.load(in);
     in.read(reinterpret_cast<char *>(ap_count.data()), n * sizeof(unsigned int));
     in.read(reinterpret_cast<char *>(ap_armed.data()), n);
-    in.read(reinterpret_cast<char *>(block_latent.data()), n_blocks);
-    in.read(reinterpret_cast<char *>(block_pending.data()), n_blocks * sizeof(double));
+    blocks.load(in);
     if (!in)
       throw InputError("fibre checkpoint is truncated");
     reference.reset();

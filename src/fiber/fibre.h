@@ -3,6 +3,7 @@
 #include "cell/cell_model.h"
 #include "cell/integrators.h"
 #include "fiber/cable.h"
+#include "fiber/latent_blocks.h"
 #include "fiber/parameters.h"
 #include "fiber/upstroke.h"
 
@@ -121,18 +122,32 @@ namespace musculus::fiber
     /// Restores what save() wrote; the fibre must have the same spec and model.
     void load(std::istream &in);
 
-  private:
-    friend class ReferenceIntegrator;
+    /// @name For integrators of the whole fibre (ReferenceIntegrator)
+    /// @{
+    /// The cable's mass and stiffness matrices.
+    const CableDiscretization &discretization() const { return cable; }
+    /// Weight of the stimulus current at each node (padded storage; 0 away from the midpoint).
+    const std::vector<double> &stimulus_weights() const { return stimulus_weight; }
+    /// Whether the stimulus is on at time @p t_mid (inside a pulse).
+    bool stimulus_on(double t_mid) const;
+    /// Next stimulus edge (onset or end) strictly after @p time, or +inf.
+    double next_stimulus_edge(double time) const;
+    /**
+     * Records an output sample at @p t_sample: V of node i is @p V[i * stride], its rate of change
+     * @p dV_dt[i * stride] (for the upstroke detectors); counts action potentials and the step.
+     * The other states and time() are left to set_states().
+     */
+    void record_sample(double t_sample, const double *V, const double *dV_dt, unsigned int stride);
+    /// Sets time() to @p time and state s of node i to @p states[i * n_states() + s].
+    void set_states(double time, const double *states);
+    /// @}
 
+  private:
     /// Updates the action-potential counters from the current V.
     void count_action_potentials();
 
-    /// Current stimulus amplitude factor at time @p t_mid (1 inside a pulse, else 0).
-    bool stimulus_on(double t_mid) const;
     /// Whether a stimulus pulse overlaps [t_begin, t_end).
     bool stimulus_overlaps(double t_begin, double t_end) const;
-    /// Next stimulus edge (onset or end) strictly after @p time, or +inf.
-    double next_stimulus_edge(double time) const;
 
     void advance_fast(double t_end);
     void advance_uniform(double t_end);
@@ -150,8 +165,6 @@ namespace musculus::fiber
     void catch_up_all();
     /// Whether latent blocks are in use (Rest time step > Time step on the fast path).
     bool multirate() const;
-    /// Updates each block's activity from block_rate, the last step's max |dV/dt| per block.
-    void classify_blocks();
     /// Which step to reduce when a state is not finite (names Rest time step if latent blocks are
     /// on).
     std::string step_advice() const;
@@ -177,16 +190,9 @@ namespace musculus::fiber
     double t              = 0;
     double last_max_slope = 0;
     bool uniform          = true;
-    /// Blocks of about block_size nodes: latent ones (max |dV/dt| below Rest threshold, no
-    /// stimulus) take the reaction in steps of Rest time step while the diffusion keeps the
-    /// splitting step.
-    static constexpr unsigned int block_size = 32;
-    unsigned int n_blocks                    = 0;
-    std::vector<unsigned int> block_begin; ///< block b is nodes [block_begin[b], block_begin[b+1])
-    std::vector<unsigned char> block_latent, block_stimulated;
-    std::vector<double> block_pending; ///< reaction time not yet applied (ms)
-    std::vector<double> block_span;    ///< reaction time applied in the last step (ms)
-    std::vector<double> block_rate;    ///< max |dV/dt| of the last step (mV/ms)
+    /// Latent blocks (see LatentBlocks): parts at rest take the reaction in steps of Rest time
+    /// step while the diffusion keeps the splitting step.
+    LatentBlocks blocks;
     FibreStatistics stats;
     std::unique_ptr<ReferenceIntegrator> reference;
   };

@@ -123,17 +123,18 @@ namespace musculus::fiber
   void ReferenceIntegrator::rhs(const double t, const double *y, double *dydt)
   {
     const Fibre &f       = *current;
-    const unsigned int n = f.n, ns = f.ns, iv = f.v_index;
+    const unsigned int n = f.n_nodes(), ns = f.n_states(),
+                       iv = f.model().membrane_potential_index();
     for (unsigned int i = 0; i < n; ++i)
       {
-        f.cell_model->rhs(t,
-                          y + std::size_t(i) * ns,
-                          i_stim * f.stimulus_weight[i],
-                          dydt + std::size_t(i) * ns);
+        f.model().rhs(t,
+                      y + std::size_t(i) * ns,
+                      i_stim * f.stimulus_weights()[i],
+                      dydt + std::size_t(i) * ns);
         v[i] = y[std::size_t(i) * ns + iv];
       }
-    f.cable.apply_inverse_mass_stiffness(v.data(), z.data());
-    const double D = f.fibre_spec.cable.diffusivity();
+    f.discretization().apply_inverse_mass_stiffness(v.data(), z.data());
+    const double D = f.spec().cable.diffusivity();
     for (unsigned int i = 0; i < n; ++i)
       dydt[std::size_t(i) * ns + iv] -= D * z[i];
   }
@@ -145,17 +146,18 @@ namespace musculus::fiber
                                                 const double gamma)
   {
     const Fibre &f       = *current;
-    const unsigned int n = f.n, ns = f.ns, iv = f.v_index;
+    const unsigned int n = f.n_nodes(), ns = f.n_states(),
+                       iv = f.model().membrane_potential_index();
     if (!jacobian_ok)
       {
         // Cell Jacobians by forward differences, one state at a time for all nodes (nodes do not
         // couple through the cell model).
         std::vector<double> y0(y, y + std::size_t(n) * ns), f0(y0.size()), f1(y0.size());
         for (unsigned int i = 0; i < n; ++i)
-          f.cell_model->rhs(t,
-                            y + std::size_t(i) * ns,
-                            i_stim * f.stimulus_weight[i],
-                            f0.data() + std::size_t(i) * ns);
+          f.model().rhs(t,
+                        y + std::size_t(i) * ns,
+                        i_stim * f.stimulus_weights()[i],
+                        f0.data() + std::size_t(i) * ns);
         for (unsigned int c = 0; c < ns; ++c)
           for (unsigned int i = 0; i < n; ++i)
             {
@@ -163,10 +165,10 @@ namespace musculus::fiber
               const double saved = yi[c];
               const double delta = 1e-7 * std::max(1e-6, std::abs(saved));
               yi[c]              = saved + delta;
-              f.cell_model->rhs(t,
-                                yi,
-                                i_stim * f.stimulus_weight[i],
-                                f1.data() + std::size_t(i) * ns);
+              f.model().rhs(t,
+                            yi,
+                            i_stim * f.stimulus_weights()[i],
+                            f1.data() + std::size_t(i) * ns);
               yi[c] = saved;
               for (unsigned int r = 0; r < ns; ++r)
                 blocks[(std::size_t(i) * ns + r) * ns + c] =
@@ -178,8 +180,8 @@ namespace musculus::fiber
       *jacobian_current = false;
     // P = M (x) I - gamma (M (x) I) diag(J_i) + gamma D K (x) e_V e_V^T.
     SUNMatZero(p_matrix);
-    const Tridiagonal &M = f.cable.mass(), &K = f.cable.stiffness();
-    const double D = f.fibre_spec.cable.diffusivity();
+    const Tridiagonal &M = f.discretization().mass(), &K = f.discretization().stiffness();
+    const double D = f.spec().cable.diffusivity();
     for (unsigned int i = 0; i < n; ++i)
       for (int o = -1; o <= 1; ++o)
         {
@@ -207,8 +209,8 @@ namespace musculus::fiber
   void ReferenceIntegrator::preconditioner_solve(const double *r, N_Vector z)
   {
     const Fibre &f       = *current;
-    const unsigned int n = f.n, ns = f.ns;
-    const Tridiagonal &M = f.cable.mass();
+    const unsigned int n = f.n_nodes(), ns = f.n_states();
+    const Tridiagonal &M = f.discretization().mass();
     double *b            = N_VGetArrayPointer(p_rhs);
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int s = 0; s < ns; ++s)
@@ -231,24 +233,24 @@ namespace musculus::fiber
   void ReferenceIntegrator::advance(Fibre &fibre, const double t_end)
   {
     current              = &fibre;
-    const unsigned int n = fibre.n, ns = fibre.ns, iv = fibre.v_index;
-    double *data = N_VGetArrayPointer(u);
+    const unsigned int n = fibre.n_nodes(), ns = fibre.n_states(),
+                       iv = fibre.model().membrane_potential_index();
+    double *data          = N_VGetArrayPointer(u);
     // CVODE's history can be kept if this call continues the last one: same time, same state
     // (nobody changed the fibre in between), same stimulus. Restarting BDF at every call made the
     // path about 9 times slower when advanced in 0.05 ms increments.
-    bool continues = fibre.t == t_history;
+    bool continues = fibre.time() == t_history;
     for (unsigned int i = 0; i < n; ++i)
       for (unsigned int s = 0; s < ns; ++s)
         {
-          const double value            = fibre.y[std::size_t(s) * fibre.n_padded + i];
+          const double value            = fibre.state(s)[i];
           continues                     = continues && data[std::size_t(i) * ns + s] == value;
           data[std::size_t(i) * ns + s] = value;
         }
 
-    const double dt_sample = fibre.fibre_spec.numerics.time_step;
-    const double threshold = fibre.fibre_spec.numerics.upstroke_threshold;
+    const double dt_sample = fibre.spec().numerics.time_step;
     N_Vector dky           = N_VNew_Serial(sunindextype(n) * ns, context);
-    double t               = fibre.t;
+    double t               = fibre.time();
     try
       {
         while (t < t_end - 1e-12)
@@ -256,7 +258,7 @@ namespace musculus::fiber
             // One interval without a stimulus edge: the right-hand side is smooth in it.
             const double edge       = std::min(t_end, fibre.next_stimulus_edge(t));
             const double i_stim_new = fibre.stimulus_on(0.5 * (t + edge))
-                                        ? fibre.fibre_spec.stimulus.current * mm2_per_cm2
+                                        ? fibre.spec().stimulus.current * mm2_per_cm2
                                         : 0.0;
             if (!(continues && i_stim_new == i_stim))
               {
@@ -275,18 +277,10 @@ namespace musculus::fiber
                 check(CVodeGetDky(cvode, t_reached, 1, dky), "CVodeGetDky");
                 const double *slope = N_VGetArrayPointer(dky);
                 for (unsigned int i = 0; i < n; ++i)
-                  {
-                    const double s = slope[std::size_t(i) * ns + iv];
-                    if (!std::isfinite(data[std::size_t(i) * ns + iv]))
-                      throw SolverError(
-                        "reference fibre integrator: membrane potential not finite");
-                    fibre.detectors[i].add_sample(t_reached, s, threshold);
-                  }
+                  if (!std::isfinite(data[std::size_t(i) * ns + iv]))
+                    throw SolverError("reference fibre integrator: membrane potential not finite");
                 t = t_reached;
-                for (unsigned int i = 0; i < n; ++i)
-                  fibre.y[std::size_t(iv) * fibre.n_padded + i] = data[std::size_t(i) * ns + iv];
-                fibre.count_action_potentials();
-                ++fibre.stats.steps;
+                fibre.record_sample(t, data + iv, slope + iv, ns);
               }
           }
       }
@@ -297,10 +291,7 @@ namespace musculus::fiber
         throw;
       }
     N_VDestroy(dky);
-    for (unsigned int i = 0; i < n; ++i)
-      for (unsigned int s = 0; s < ns; ++s)
-        fibre.y[std::size_t(s) * fibre.n_padded + i] = data[std::size_t(i) * ns + s];
-    fibre.t   = t;
+    fibre.set_states(t, data);
     t_history = t;
   }
 } // namespace musculus::fiber

@@ -3,6 +3,7 @@
  * batch kernels (SPEC.md section 4).
  */
 #include "approx.h"
+#include "cell/cell_model_factory.h"
 #include "cell/hodgkin_huxley_1952.h"
 #include "cell/integrators.h"
 #include "cell/shorten_2007.h"

@@ -435,113 +435,114 @@ TEST(CellmlReader, ClearErrorsForUnreadableInput)
 // line.
 TEST(CellmlReader, MathmlErrorsNameTheElement)
 {
-  expect_clear_errors({
-  {"unknown MathML element",
-   model_text(component_head + math_open +
-              "\n<apply><eq/><ci>y</ci>\n<apply><sinc/><ci>x</ci></apply></apply>" + math_close +
-              "</component>"),
-   "<sinc>",
-   "<sinc/>",
-   "unsupported MathML operator"},
-    {"unknown MathML token",
-     model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<matrix/></apply>" +
-                math_close + "</component>"),
-     "<matrix>",
-     "<matrix/>",
-     "unsupported MathML element"},
-    {"bad number",
-     model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<cn>1.2.3</cn></apply>" +
-                math_close + "</component>"),
-     "<cn>",
-     "<cn>1.2.3</cn>",
-     "'1.2.3' is not a number"},
-  {
-    "wrong arity",
+  expect_clear_errors(
+    {{"unknown MathML element",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci>\n<apply><sinc/><ci>x</ci></apply></apply>" + math_close +
+                 "</component>"),
+      "<sinc>",
+      "<sinc/>",
+      "unsupported MathML operator"},
+     {"unknown MathML token",
+      model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<matrix/></apply>" +
+                 math_close + "</component>"),
+      "<matrix>",
+      "<matrix/>",
+      "unsupported MathML element"},
+     {"bad number",
+      model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<cn>1.2.3</cn></apply>" +
+                 math_close + "</component>"),
+      "<cn>",
+      "<cn>1.2.3</cn>",
+      "'1.2.3' is not a number"},
+     {"wrong arity",
       model_text(component_head + math_open +
                  "\n<apply><eq/><ci>y</ci>\n<apply><divide/><ci>x</ci></apply>" + "</apply>" +
                  math_close + "</component>"),
-      "<divide>", "<apply><divide/>", "applied to 1 arguments; expected 2"
-  }}});
+      "<divide>",
+      "<apply><divide/>",
+      "applied to 1 arguments; expected 2"}});
 }
 
 // If this fails, a variable that is undefined, defined twice or in a cycle is not reported with the
 // file, element and line.
 TEST(CellmlReader, VariableErrorsNameTheEquation)
 {
-  expect_clear_errors({
-  {"undefined variable",
-   model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<ci>undeclared</ci></apply>" +
-              math_close + "</component>"),
-   "<ci>",
-   "<ci>undeclared</ci>",
-   "undefined variable 'undeclared'"},
-    {"variable used but never defined",
-     model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<ci>z</ci></apply>" +
-                math_close + "</component>"),
-     "<ci>",
-     "<ci>z</ci>",
-     "neither an initial_value nor an equation"},
-    {"cyclic algebraic equations",
-     model_text(
-       component_head + math_open +
-       "\n<apply><eq/><ci>y</ci><ci>z</ci></apply>\n<apply><eq/><ci>z</ci><ci>y</ci></apply>" +
-       math_close + "</component>"),
-     "<apply>",
-     "<apply><eq/><ci>y</ci><ci>z</ci>",
-     "cyclic algebraic equations: c.y -> c.z -> c.y"},
-  {
-    "variable defined twice",
+  expect_clear_errors(
+    {{"undefined variable",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci>\n<ci>undeclared</ci></apply>" + math_close +
+                 "</component>"),
+      "<ci>",
+      "<ci>undeclared</ci>",
+      "undefined variable 'undeclared'"},
+     {"variable used but never defined",
+      model_text(component_head + math_open + "\n<apply><eq/><ci>y</ci>\n<ci>z</ci></apply>" +
+                 math_close + "</component>"),
+      "<ci>",
+      "<ci>z</ci>",
+      "neither an initial_value nor an equation"},
+     {"cyclic algebraic equations",
+      model_text(
+        component_head + math_open +
+        "\n<apply><eq/><ci>y</ci><ci>z</ci></apply>\n<apply><eq/><ci>z</ci><ci>y</ci></apply>" +
+        math_close + "</component>"),
+      "<apply>",
+      "<apply><eq/><ci>y</ci><ci>z</ci>",
+      "cyclic algebraic equations: c.y -> c.z -> c.y"},
+     {"variable defined twice",
       model_text(component_head + math_open +
                  "\n<apply><eq/><ci>y</ci><ci>x</ci></apply>\n<apply><eq/><ci>y" +
                  "</ci><cn>2</cn></apply>" + math_close + "</component>"),
-      "<ci>", "<apply><eq/><ci>y</ci><cn>2</cn>", "defined twice"
-  }}});
+      "<ci>",
+      "<apply><eq/><ci>y</ci><cn>2</cn>",
+      "defined twice"}});
 }
 
 // If this fails, a broken connection, undefined units or an import is not reported with the file,
 // element and line.
 TEST(CellmlReader, ConnectionAndUnitErrorsNameTheElement)
 {
-  expect_clear_errors({
-  {"connection to a missing variable",
-   model_text(component_head +
-              "</component>\n<component name=\"d\">\n"
-              "<variable name=\"x\" units=\"dimensionless\" public_interface=\"in\"/>"
-              "</component>\n<connection><map_components component_1=\"c\" "
-              "component_2=\"d\"/>\n<map_variables variable_1=\"missing\" "
-              "variable_2=\"x\"/></connection>"),
-   "<map_variables>",
-   "variable_1=\"missing\"",
-   "'missing' is not a variable of component 'c'"},
-    {"connection to a missing component",
-     model_text(component_head + "</component>\n<connection>\n<map_components component_1=\"c\" "
-                                 "component_2=\"nowhere\"/></connection>"),
-     "<map_components>",
-     "component_2=\"nowhere\"",
-     "'nowhere' names no component"},
-    {"connected variables of different dimensions",
-     model_text(
-       component_head.substr(0, component_head.find("<variable name=\"y\"")) +
-       "<variable name=\"v\" units=\"volt\" initial_value=\"1\" public_interface=\"out\"/>"
-       "</component>\n<component name=\"d\"><variable name=\"v\" units=\"second\" "
-       "public_interface=\"in\"/></component>\n<connection><map_components component_1=\"c\" "
-       "component_2=\"d\"/>\n<map_variables variable_1=\"v\" variable_2=\"v\"/></connection>"),
-     "<map_variables>",
-     "<map_variables variable_1=\"v\"",
-     "different dimensions"},
-    {"undefined units",
-     model_text(
-       "<component name=\"c\">\n<variable name=\"x\" units=\"furlong\" initial_value=\"1\"/>"
-       "</component>"),
-     "<variable>",
-     "units=\"furlong\"",
-     "units 'furlong' are neither defined"},
-  {
-    "import",
+  expect_clear_errors(
+    {{"connection to a missing variable",
+      model_text(component_head +
+                 "</component>\n<component name=\"d\">\n"
+                 "<variable name=\"x\" units=\"dimensionless\" public_interface=\"in\"/>"
+                 "</component>\n<connection><map_components component_1=\"c\" "
+                 "component_2=\"d\"/>\n<map_variables variable_1=\"missing\" "
+                 "variable_2=\"x\"/></connection>"),
+      "<map_variables>",
+      "variable_1=\"missing\"",
+      "'missing' is not a variable of component 'c'"},
+     {"connection to a missing component",
+      model_text(component_head + "</component>\n<connection>\n<map_components component_1=\"c\" "
+                                  "component_2=\"nowhere\"/></connection>"),
+      "<map_components>",
+      "component_2=\"nowhere\"",
+      "'nowhere' names no component"},
+     {"connected variables of different dimensions",
+      model_text(
+        component_head.substr(0, component_head.find("<variable name=\"y\"")) +
+        "<variable name=\"v\" units=\"volt\" initial_value=\"1\" public_interface=\"out\"/>"
+        "</component>\n<component name=\"d\"><variable name=\"v\" units=\"second\" "
+        "public_interface=\"in\"/></component>\n<connection><map_components component_1=\"c\" "
+        "component_2=\"d\"/>\n<map_variables variable_1=\"v\" variable_2=\"v\"/></connection>"),
+      "<map_variables>",
+      "<map_variables variable_1=\"v\"",
+      "different dimensions"},
+     {"undefined units",
+      model_text(
+        "<component name=\"c\">\n<variable name=\"x\" units=\"furlong\" initial_value=\"1\"/>"
+        "</component>"),
+      "<variable>",
+      "units=\"furlong\"",
+      "units 'furlong' are neither defined"},
+     {"import",
       model_text(
         "\n<import xlink:href=\"other.cellml\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"/>"),
-      "<import>", "<import", "imports are not supported"
-  }}});
+      "<import>",
+      "<import",
+      "imports are not supported"}});
 }
 
 // If this fails, the adapter does not find V, C_m or the stimulus by their usual names, or set/get

@@ -10,6 +10,7 @@
  *   max over the trace of |A_2 - A_2_ref| / peak  <= 5e-4         [fast 1.6e-4, slow 1.3e-4]
  */
 #include "approx.h"
+#include "cell/cell_model_factory.h"
 #include "cell/shorten_2007.h"
 #include "cell_test_support.h"
 

@@ -2,6 +2,7 @@
  * Hodgkin–Huxley 1952: all-or-none excitation (issue 2).
  */
 #include "approx.h"
+#include "cell/cell_model_factory.h"
 #include "cell/hodgkin_huxley_1952.h"
 #include "cell_test_support.h"
 

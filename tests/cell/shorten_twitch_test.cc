@@ -3,6 +3,7 @@
  * potential, the crossbridge response A_2 and the return to rest (issue 2, SPEC.md section 4).
  */
 #include "approx.h"
+#include "cell/cell_model_factory.h"
 #include "cell/shorten_2007.h"
 #include "cell_test_support.h"
 

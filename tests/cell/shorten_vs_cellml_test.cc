@@ -15,6 +15,7 @@
  * is 1.2e-13 uM/ms (ATP1, |y| = 755 uM, i.e. 1.6e-16 |y|).
  */
 #include "cell/cell_model.h"
+#include "cell/cell_model_factory.h"
 #include "cell/cellml/cellml_cell_model.h"
 #include "cell/integrators.h"
 

@@ -4,6 +4,7 @@
  * the full model still moves from it.
  */
 #include "approx.h"
+#include "cell/cell_model_factory.h"
 #include "cell/integrators.h"
 #include "cell/shorten_2007.h"
 #include "io/input_error.h"

@@ -1,5 +1,6 @@
 #include "fiber/fibre.h"
 #include "fiber/fibre_group.h"
+#include "fiber/parameters.h"
 
 #include "approx.h"
 #include "test_cells.h"
@@ -163,4 +164,44 @@ TEST(FibreGroup, ResultsDoNotDependOnThreads)
   for (unsigned int k = 0; k < 5; ++k)
     for (unsigned int i = 0; i < groups[0][k].n_nodes(); ++i)
       ASSERT_EQ(groups[0][k].membrane_potential(i), groups[1][k].membrane_potential(i));
+}
+
+// If this fails, a default written in FibreParameters' initializers and the default its
+// parameter entry declares disagree: parsing an empty Fibres subsection must give the
+// default-constructed struct, field by field.
+TEST(FibreParameters, EmptyFileGivesTheDefaults)
+{
+  dealii::ParameterHandler prm;
+  FibreParameters::declare_parameters(prm);
+  prm.parse_input_from_string("");
+  FibreParameters parsed;
+  parsed.C_m_fast        = -1; // so that a field parse_parameters forgot would show
+  parsed.cell_model_fast = "";
+  parsed.parse_parameters(prm);
+  const FibreParameters defaults;
+  EXPECT_EQ(parsed.cable.sigma_i, defaults.cable.sigma_i);
+  EXPECT_EQ(parsed.cable.sigma_e, defaults.cable.sigma_e);
+  EXPECT_EQ(parsed.cable.A_m, defaults.cable.A_m);
+  EXPECT_EQ(parsed.cable.C_m, defaults.cable.C_m);
+  EXPECT_EQ(parsed.C_m_fast, defaults.C_m_fast);
+  EXPECT_EQ(parsed.C_m_slow, defaults.C_m_slow);
+  EXPECT_EQ(parsed.cell_model_fast, defaults.cell_model_fast);
+  EXPECT_EQ(parsed.cell_model_slow, defaults.cell_model_slow);
+  EXPECT_EQ(parsed.points_per_mm, defaults.points_per_mm);
+  EXPECT_EQ(parsed.stimulus.current, defaults.stimulus.current);
+  EXPECT_EQ(parsed.stimulus.duration, defaults.stimulus.duration);
+  EXPECT_EQ(parsed.stimulus.length, defaults.stimulus.length);
+  const NumericalSettings &n = parsed.numerics, &d = defaults.numerics;
+  EXPECT_TRUE(n.method == d.method);
+  EXPECT_TRUE(n.splitting == d.splitting);
+  EXPECT_TRUE(n.diffusion == d.diffusion);
+  EXPECT_TRUE(n.mass == d.mass);
+  EXPECT_EQ(n.time_step, d.time_step);
+  EXPECT_EQ(n.cell_time_step, d.cell_time_step);
+  EXPECT_EQ(n.cell_scheme, d.cell_scheme);
+  EXPECT_EQ(n.rest_time_step, d.rest_time_step);
+  EXPECT_EQ(n.rest_threshold, d.rest_threshold);
+  EXPECT_EQ(n.reference_rtol, d.reference_rtol);
+  EXPECT_EQ(n.reference_atol, d.reference_atol);
+  EXPECT_EQ(n.upstroke_threshold, d.upstroke_threshold);
 }

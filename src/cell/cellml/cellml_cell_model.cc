@@ -1,4 +1,5 @@
 #include "cell/cellml/cellml_cell_model.h"
+#include "cell/cell_model_factory.h"
 
 #include "cell/cellml/reader.h"
 #include "io/input_error.h"
