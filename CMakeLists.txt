@@ -34,6 +34,32 @@ find_package(Python3 COMPONENTS Interpreter)
 get_filename_component(MUSCULUS_SHARED_DATA_DEFAULT "${CMAKE_SOURCE_DIR}/../shared/data" ABSOLUTE)
 set(MUSCULUS_SHARED_DATA "${MUSCULUS_SHARED_DATA_DEFAULT}" CACHE PATH "Path to shared/data")
 
+# musculus_export_headers(<target>): per-target include directories. A target in src/<folder>/
+# exports only the headers of its own folder, as symbolic links under
+# build/include/<target>/<folder>/, so that "<folder>/x.h" resolves for the target and for whoever
+# links it, and an include across a link that is missing fails to compile. Targets outside src/
+# (tests, benchmarks) export nothing: they see the headers of what they link.
+function(musculus_export_headers target)
+  file(RELATIVE_PATH folder ${CMAKE_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+  if(folder MATCHES "^\\.\\.")
+    return()
+  endif()
+  set(include_root ${CMAKE_BINARY_DIR}/include/${target})
+  file(REMOVE_RECURSE ${include_root})
+  file(MAKE_DIRECTORY ${include_root}/${folder})
+  file(GLOB headers CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.h)
+  foreach(header ${headers})
+    get_filename_component(name ${header} NAME)
+    file(CREATE_LINK ${header} ${include_root}/${folder}/${name} SYMBOLIC)
+  endforeach()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${include_root})
+  else()
+    target_include_directories(${target} PUBLIC ${include_root})
+  endif()
+endfunction()
+
 # musculus_setup_target(<target> [SIMD]): warnings (errors with MUSCULUS_WERROR), deal.II flags and
 # libraries; SIMD adds -march=native.
 function(musculus_setup_target target)
@@ -43,7 +69,7 @@ function(musculus_setup_target target)
   if(MUSCULUS_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
-  target_include_directories(${target} PUBLIC ${CMAKE_SOURCE_DIR}/src)
+  musculus_export_headers(${target})
   if(ARG_SIMD AND MUSCULUS_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()

@@ -2,4 +2,4 @@
 # linked by every scale that draws random numbers (anatomy, recruitment).
 add_library(musculus_random INTERFACE)
 add_library(musculus::random ALIAS musculus_random)
-target_include_directories(musculus_random INTERFACE ${CMAKE_SOURCE_DIR}/src)
+musculus_export_headers(musculus_random)
