@@ -10,11 +10,14 @@
 #include "io/parameter_file.h"
 #include "io/shell.h"
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #ifndef MUSCULUS_TOOLS_DIR
 #  define MUSCULUS_TOOLS_DIR "tools"
@@ -89,20 +92,24 @@ namespace musculus::app
                            io::shell_quote(std::string(MUSCULUS_TOOLS_DIR) + "/plot_run.py") + " " +
                            io::shell_quote(options.output_dir) + " > /dev/null";
 
-      coupling::CoupledSimulation simulation(simulation_parameters(all), run);
+      // The complete parameter set of this run: its hash goes into the checkpoint (a resume with
+      // other parameters is refused), its text into parameters.prm (for the record and --resume).
+      dealii::ParameterHandler prm;
+      AllParameters::declare_parameters(prm);
+      io::read_parameters(prm, options.parameters.filename, options.parameters.overrides);
+      if (!options.mesh_file.empty())
+        {
+          prm.enter_subsection("Anatomy");
+          prm.set("Mesh file", options.mesh_file);
+          prm.leave_subsection();
+        }
+      std::ostringstream parameter_text;
+      prm.print_parameters(parameter_text, dealii::ParameterHandler::ShortPRM);
+      run.parameter_text = parameter_text.str();
 
-      // The complete parameter set of this run, for the record and for --resume.
+      coupling::CoupledSimulation simulation(simulation_parameters(all), run);
       if (!resume)
         {
-          dealii::ParameterHandler prm;
-          AllParameters::declare_parameters(prm);
-          io::read_parameters(prm, options.parameters.filename, options.parameters.overrides);
-          if (!options.mesh_file.empty())
-            {
-              prm.enter_subsection("Anatomy");
-              prm.set("Mesh file", options.mesh_file);
-              prm.leave_subsection();
-            }
           io::AtomicFile file(options.output_dir + "/parameters.prm");
           prm.print_parameters(file.stream(), dealii::ParameterHandler::PRM);
           file.commit();

@@ -1,10 +1,13 @@
 add_library(musculus_coupling STATIC
+  activation_transfer.cc
   homogenization.cc
   representative_fibres.cc
   smoothness.cc
   parameters.cc
   a2_max.cc
   coupled_simulation.cc
+  run_record.cc
+  setup.cc
 )
 add_library(musculus::coupling ALIAS musculus_coupling)
 musculus_setup_target(musculus_coupling SIMD)

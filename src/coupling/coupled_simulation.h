@@ -1,28 +1,19 @@
 #pragma once
 
-#include "anatomy/fibres.h"
 #include "anatomy/motor_unit_parameters.h"
-#include "anatomy/motor_units.h"
-#include "anatomy/muscle_mesh.h"
 #include "anatomy/parameters.h"
 #include "coupling/a2_max.h"
-#include "coupling/homogenization.h"
 #include "coupling/parameters.h"
-#include "coupling/representative_fibres.h"
-#include "fiber/fibre_group.h"
 #include "fiber/parameters.h"
 #include "mechanics/parameters.h"
-#include "mechanics/solver.h"
-#include "recruitment/firing_source.h"
 #include "recruitment/parameters.h"
 
-#include <nlohmann/json.hpp>
+#include <nlohmann/json_fwd.hpp>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
-#include <fstream>
 #include <iosfwd>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -58,6 +49,12 @@ namespace musculus::coupling
     double stop_at = -1;
     /// Command that draws the figure ({dir} is replaced by the output directory); empty: no figure.
     std::string plot_command;
+    /**
+     * The full parameter set as text (the app prints it with ParameterHandler's ShortPRM style).
+     * Its 64-bit FNV-1a hash (io::fnv1a_64) goes into the checkpoint's header, and --resume refuses
+     * a checkpoint written with another hash. Empty: the hash of the empty text.
+     */
+    std::string parameter_text;
   };
 
   /**
@@ -80,6 +77,7 @@ namespace musculus::coupling
    *
    * Outputs (output_dir): force.csv, firings.csv, mechanics.pvd + mechanics_NNNN.pvtu/.vtu,
    * fibres.pvd + fibres_NNNN.vtp, a2_max.json (cache), checkpoint.bin, summary.json, run.png.
+   * Where each stage lives: src/coupling/README.md.
    *
    * Owns everything it builds. Serial in the fibres' sense (threads); the mechanics may be
    * distributed.
@@ -104,69 +102,15 @@ namespace musculus::coupling
     /// per Gauss point in the solver's order.
     void homogenized_activation(std::vector<double> &a, std::vector<double> &s) const;
 
-    const anatomy::FibreSet &fibre_set() const { return fibres; }
-    const anatomy::MuscleMesh &mesh() const { return muscle; }
-    const anatomy::MotorUnitPool &pool() const { return mu_pool; }
-    unsigned int n_cables() const { return group.n_fibres(); }
-    double time() const { return t; }
+    unsigned int n_cables() const;
+    double time() const;
     /// A_2^max and A_2^rest per type (0 slow, 1 fast).
-    const std::array<A2Range, 2> &A2_ranges() const { return a2_range; }
+    const std::array<A2Range, 2> &A2_ranges() const;
     /// Advances to @p t_end (whole steps) without any output (for tests of the coupling itself).
     void advance_fibres_only(double t_end);
 
   private:
-    struct Timers;
-    void validate_parameters() const;
-    void setup();
-    void build_cables();
-    /// Per cable node, the normalized A_2 and A_1 + A_2 mapped onto every fibre point.
-    void fibre_point_fields(std::vector<double> &a, std::vector<double> &s) const;
-    std::vector<double> fibre_point_potential() const;
-    /// The homogenized activation into the solver (no solve).
-    void set_mechanics_activation();
-    void update_mechanics();
-    void write_force_row();
-    void write_paraview();
-    void write_checkpoint() const;
-    void read_checkpoint();
-    nlohmann::json summary(double wall_time, bool completed) const;
-
-    SimulationParameters p;
-    RunOptions options;
-
-    anatomy::MuscleMesh muscle;
-    anatomy::FibreSet fibres;
-    anatomy::MotorUnitPool mu_pool;
-    std::array<fiber::FibreCellModel, 2> cells; ///< 0 slow, 1 fast
-    std::array<A2Range, 2> a2_range;
-    std::array<bool, 2> a2_computed{{false, false}};
-
-    fiber::FibreGroup group;
-    /// cable k simulates MU cable_mu[k]; in every-fibre mode it is fibre cable_fibre[k].
-    std::vector<unsigned int> cable_mu, cable_fibre;
-    std::vector<std::vector<unsigned int>> cables_of_mu;
-    std::unique_ptr<RepresentativeFibres> representatives;
-
-    std::unique_ptr<recruitment::FiringSource> source;
-    std::shared_ptr<const recruitment::Drive> drive;
-
-    std::unique_ptr<mechanics::QuasiStaticSolver> solver;
-    mechanics::SolverState saved_mechanics; ///< read by read_checkpoint(), restored by run()
-    std::unique_ptr<Homogenization> homogenization;
-    /// For Gauss point g of the solver: its element and its index within the element's list.
-    std::vector<std::pair<unsigned int, unsigned int>> gauss_slot;
-
-    double t = 0, t_end = 0, dt = 1;
-    unsigned long step   = 0;
-    double rest_force    = 0;
-    bool have_rest_force = false;
-    std::array<mechanics::AttachmentForce, 2> force;
-    std::vector<std::vector<double>> force_rows; ///< every row written (for the summary)
-    unsigned long n_firing_rows = 0;
-    std::vector<std::pair<double, std::string>> pvd_mechanics, pvd_fibres;
-    unsigned int n_paraview = 0;
-    unsigned long n_newton  = 0;
-    std::ofstream force_file, firings_file;
-    std::unique_ptr<Timers> timers;
+    struct Impl;
+    std::unique_ptr<Impl> impl;
   };
 } // namespace musculus::coupling

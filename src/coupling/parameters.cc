@@ -1,31 +1,35 @@
 #include "coupling/parameters.h"
 
+#include "io/number_format.h"
+
 namespace musculus::coupling
 {
   void CouplingParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
+    // The defaults are the struct's initializers.
+    const CouplingParameters defaults;
     using dealii::Patterns::Bool;
     using dealii::Patterns::Double;
     prm.enter_subsection("Coupling");
     prm.declare_entry("Time step",
-                      "1",
+                      io::entry_text(defaults.time_step),
                       Double(1e-6),
                       "Mechanics increment (ms): recruitment and fibres advance by this much, then "
                       "A_1, A_2 are homogenized and the mechanics is solved. SPEC.md section 10.");
     prm.declare_entry("End time",
-                      "0",
+                      io::entry_text(defaults.end_time),
                       Double(0),
                       "Simulated time (ms); 0 takes the drive's end time (Recruitment/End time). "
                       "SPEC.md section 10.");
     prm.declare_entry(
       "Every fibre",
-      "false",
+      io::entry_text(defaults.every_fibre),
       Bool(),
       "Simulate every fibre as its own cable instead of one representative fibre per "
       "MU (the original's reduction). SPEC.md section 5.");
     prm.declare_entry(
       "Rest state",
-      "steady",
+      cell::to_string(defaults.rest_state),
       dealii::Patterns::Selection("steady|relaxed"),
       "Where the fibres and the A_2^max tetanus start: steady = the steady state of "
       "each type's cell model without stimulus, its slow K+/Na+ pools held at their "
@@ -35,34 +39,34 @@ namespace musculus::coupling
       "section 4.");
     prm.declare_entry(
       "Relaxation time",
-      "100",
+      io::entry_text(defaults.relaxation_time),
       Double(0),
       "With Rest state = relaxed: the fibres start from the cell model's published "
       "initial values integrated without stimulus for this long (ms); 0 uses them as "
       "they are. Not used by Rest state = steady. SPEC.md section 4.");
     prm.declare_entry("A2 max slow",
-                      "0",
+                      io::entry_text(defaults.A2_max_slow),
                       Double(0),
                       "A_2^max of slow-twitch fibres (uM); 0 computes it by a single-cell tetanus "
                       "(cached in the output directory as a2_max.json). SPEC.md section 8.");
     prm.declare_entry(
       "A2 max fast",
-      "0",
+      io::entry_text(defaults.A2_max_fast),
       Double(0),
       "A_2^max of fast-twitch fibres (uM); 0 computes it (see A2 max slow). SPEC.md "
       "section 8.");
     prm.declare_entry(
       "Tetanus rate",
-      "100",
+      io::entry_text(defaults.tetanus_rate),
       Double(1, 1000),
       "Stimulation rate (Hz) of the tetanus that gives A_2^max. SPEC.md section 8.");
     prm.declare_entry("Tetanus duration",
-                      "500",
+                      io::entry_text(defaults.tetanus_duration),
                       Double(1),
                       "Duration (ms) of the tetanus that gives A_2^max. SPEC.md section 8.");
     prm.declare_entry(
       "Subtract resting A2",
-      "false",
+      io::entry_text(defaults.subtract_rest),
       Bool(),
       "Use (A_2 - A_2^rest)/(A_2^max - A_2^rest) in the active law instead of "
       "A_2/A_2^max (the resting state then gives no tension term). SPEC.md section 8.");
@@ -87,40 +91,42 @@ namespace musculus::coupling
 
   void OutputParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
+    // The defaults are the struct's initializers.
+    const OutputParameters defaults;
     using dealii::Patterns::Bool;
     using dealii::Patterns::Double;
     using dealii::Patterns::Integer;
     prm.enter_subsection("Output");
     prm.declare_entry(
       "ParaView interval",
-      "10",
+      io::entry_text(defaults.paraview_interval),
       Double(0),
       "Interval (ms) of the ParaView series (mesh .vtu, fibres .vtp, .pvd); a multiple "
       "of Coupling/Time step; 0 writes none. SPEC.md section 11.");
     prm.declare_entry("Force interval",
-                      "1",
+                      io::entry_text(defaults.force_interval),
                       Double(1e-6),
                       "Interval (ms) of the rows of force.csv; a multiple of Coupling/Time step. "
                       "SPEC.md section 11.");
     prm.declare_entry(
       "Fibre stride",
-      "16",
+      io::entry_text(defaults.fibre_stride),
       Integer(1),
       "Every this many grid points of a fibre are written to the .vtp files (the last "
       "one always). SPEC.md section 11.");
     prm.declare_entry(
       "Write fibres",
-      "true",
+      io::entry_text(defaults.write_fibres),
       Bool(),
       "Write the fibres (.vtp, MU id, type, membrane potential) with the ParaView series.");
     prm.declare_entry("Checkpoint interval",
-                      "100",
+                      io::entry_text(defaults.checkpoint_interval),
                       Double(0),
                       "Interval (ms) of checkpoints (the full state, for --resume); a multiple of "
                       "Coupling/Time step; 0: only at the end and on Ctrl-C.");
     prm.declare_entry(
       "Plot",
-      "true",
+      io::entry_text(defaults.plot),
       Bool(),
       "Draw the raster + force figure (run.png) with tools/plot_run.py at the end.");
     prm.leave_subsection();

@@ -63,9 +63,7 @@ namespace musculus::coupling
             // Position on the representative cable, measured from its first point.
             const double u = std::clamp((s + 0.5 * lengths[mu]) / h, 0.0, n_points[mu] - 1.0);
             const unsigned int left = std::min(static_cast<unsigned int>(u), n_points[mu] - 2);
-            point_mu.push_back(mu);
-            point_left.push_back(left);
-            point_weight.push_back(u - left);
+            samples.push_back({mu, left, u - left});
           }
       }
   }
@@ -82,12 +80,12 @@ namespace musculus::coupling
         throw std::logic_error("RepresentativeFibres: MU " + std::to_string(mu) + " field has " +
                                std::to_string(cable_values[mu].size()) + " values, expected " +
                                std::to_string(n_points[mu]));
-    std::vector<double> values(point_mu.size());
+    std::vector<double> values(samples.size());
     for (std::size_t i = 0; i < values.size(); ++i)
       {
-        const auto &c  = cable_values[point_mu[i]];
-        const double w = point_weight[i];
-        values[i]      = (1.0 - w) * c[point_left[i]] + w * c[point_left[i] + 1];
+        const auto &c  = cable_values[samples[i].cable];
+        const double w = samples[i].weight;
+        values[i]      = (1.0 - w) * c[samples[i].left] + w * c[samples[i].left + 1];
       }
     return values;
   }

@@ -6,6 +6,15 @@
 
 namespace musculus::coupling
 {
+  /// Where a fibre point takes a field from: (1 - weight) c[left] + weight c[left + 1] of cable
+  /// @p cable's node values c (linear interpolation between two neighbouring nodes).
+  struct CableSample
+  {
+    unsigned int cable = 0;
+    unsigned int left  = 0;
+    double weight      = 0.0;
+  };
+
   /**
    * The original's reduction, one simulated fibre per motor unit (SPEC.md section 5): all fibres of
    * an MU fire together and are of one type, so one representative fibre per MU is simulated — the
@@ -41,6 +50,8 @@ namespace musculus::coupling
      * of the FibreSet (flat, fibre after fibre, point after point, as Homogenization expects).
      */
     std::vector<double> to_fibre_points(const std::vector<std::vector<double>> &cable_values) const;
+    /// Per fibre point (order of to_fibre_points()), where it samples its MU's cable (cable = MU).
+    const std::vector<CableSample> &fibre_point_samples() const { return samples; }
 
     /// Signed arc-length distance (mm) of a fibre's points from its midpoint, along the fibre.
     static std::vector<double> signed_distances(const anatomy::Fibre &fibre);
@@ -50,8 +61,6 @@ namespace musculus::coupling
     std::vector<double> lengths;
     std::vector<unsigned int> n_points;
     /// Per fibre point: its MU, the cable index left of it and the weight of the right neighbour.
-    std::vector<unsigned int> point_mu;
-    std::vector<unsigned int> point_left;
-    std::vector<double> point_weight;
+    std::vector<CableSample> samples;
   };
 } // namespace musculus::coupling

@@ -1,5 +1,6 @@
 add_library(musculus_io STATIC
   atomic_file.cc
+  checkpoint_archive.cc
   csv.cc
   number_format.cc
   parameter_file.cc

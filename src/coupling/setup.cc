@@ -1,0 +1,299 @@
+#include "coupling/setup.h"
+
+#include "anatomy/exgrid_reader.h"
+#include "anatomy/fibre_embedding.h"
+#include "anatomy/geometry.h"
+#include "anatomy/given_motor_units.h"
+#include "io/atomic_file.h"
+#include "io/input_error.h"
+#include "io/number_format.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+namespace musculus::coupling::setup
+{
+  namespace
+  {
+    using Clock = std::chrono::steady_clock;
+
+    double seconds_since(const Clock::time_point start)
+    {
+      return std::chrono::duration<double>(Clock::now() - start).count();
+    }
+
+    /// Messages print numbers with 4 significant digits.
+    std::string format(const double x)
+    {
+      return io::format_number(x, 4);
+    }
+  } // namespace
+
+  unsigned long steps_per(const double interval, const double dt, const std::string &entry)
+  {
+    if (interval < dt * (1 - 1e-9))
+      throw InputError("Output/" + entry + " = " + format(interval) +
+                       " ms is smaller than Coupling/Time step = " + format(dt) +
+                       " ms: outputs are written at the end of a coupling step, so the interval "
+                       "must be a multiple of the step");
+    const double ratio = interval / dt;
+    if (std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
+      throw InputError("Output/" + entry + " = " + format(interval) +
+                       " ms is not a multiple of Coupling/Time step = " + format(dt) + " ms");
+    return static_cast<unsigned long>(std::round(ratio));
+  }
+
+  void validate(const SimulationParameters &p, const RunOptions &options)
+  {
+    const double step = p.coupling.time_step;
+    if (!(step > 0))
+      throw InputError("Coupling/Time step must be positive (ms)");
+    steps_per(p.output.force_interval, step, "Force interval");
+    if (p.output.paraview_interval > 0)
+      steps_per(p.output.paraview_interval, step, "ParaView interval");
+    if (p.output.checkpoint_interval > 0)
+      steps_per(p.output.checkpoint_interval, step, "Checkpoint interval");
+    if (p.coupling.end_time > 0 && p.coupling.end_time < step)
+      throw InputError("Coupling/End time = " + format(p.coupling.end_time) +
+                       " ms is shorter than one Coupling/Time step = " + format(step) + " ms");
+    if (p.motor_units.n_motor_units < 1)
+      throw InputError("Motor units/Number of motor units must be at least 1");
+    if (p.fibres.points_per_mm < 1)
+      throw InputError("Fibres/Points per mm must be at least 1");
+    if (options.output_dir.empty())
+      throw InputError("no output directory given (--output-dir DIR)");
+  }
+
+  anatomy::MuscleMesh build_geometry(const SimulationParameters &p, StageTimes &times)
+  {
+    const auto start           = Clock::now();
+    anatomy::MuscleMesh muscle = anatomy::build_muscle_mesh(p.anatomy, p.anatomy.mesh_file);
+    times["geometry_s"]        = seconds_since(start);
+    if (p.anatomy.fibre_file.empty())
+      {
+        // A fibre diameter beyond the muscle's smallest extent leaves (almost) nothing to embed.
+        dealii::Point<3> lo(1e300, 1e300, 1e300), hi(-1e300, -1e300, -1e300);
+        for (const auto &e : muscle.elements)
+          for (const auto &x : e.nodes)
+            for (unsigned int d = 0; d < 3; ++d)
+              lo[d] = std::min(lo[d], x[d]), hi[d] = std::max(hi[d], x[d]);
+        const double extent = std::min({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
+        if (p.anatomy.fibre_diameter > extent)
+          throw InputError("Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
+                           " mm is larger than the muscle (its smallest extent is " +
+                           format(extent) + " mm): no fibres can be embedded");
+      }
+    return muscle;
+  }
+
+  void build_fibres_and_motor_units(const SimulationParameters &p,
+                                    const anatomy::MuscleMesh &muscle,
+                                    anatomy::FibreSet &fibres,
+                                    anatomy::MotorUnitPool &pool,
+                                    StageTimes &times,
+                                    std::ostream *log)
+  {
+    auto start = Clock::now();
+    if (!p.anatomy.fibre_file.empty())
+      {
+        try
+          {
+            fibres = anatomy::read_exgrid(p.anatomy.fibre_file, muscle);
+          }
+        catch (const InputError &e)
+          {
+            throw InputError(std::string("Anatomy/Fibre file: ") + e.what());
+          }
+        times["fibres_s"] = seconds_since(start);
+        start             = Clock::now();
+        pool              = anatomy::motor_unit_pool_of_given_fibres(fibres, p.anatomy.fibre_file);
+        if (log)
+          *log << "fibres, MUs and types from " << p.anatomy.fibre_file << " ("
+               << pool.motor_units.size()
+               << " MUs; Motor units/Number of motor units is not used)\n";
+      }
+    else
+      {
+        fibres            = anatomy::embed_fibres(muscle, anatomy::EmbeddingOptions(p.anatomy));
+        times["fibres_s"] = seconds_since(start);
+        if (fibres.fibres.empty())
+          throw InputError("no fibre could be embedded with Anatomy/Fibre diameter = " +
+                           format(p.anatomy.fibre_diameter) + " mm in " + muscle.source);
+        if (p.motor_units.n_motor_units > fibres.fibres.size())
+          throw InputError(
+            "Motor units/Number of motor units = " + std::to_string(p.motor_units.n_motor_units) +
+            " is more than the " + std::to_string(fibres.fibres.size()) +
+            " fibres embedded at Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
+            " mm: every MU needs at least one fibre");
+        start = Clock::now();
+        pool  = anatomy::build_motor_unit_pool(fibres,
+                                              p.motor_units,
+                                              anatomy::compartment_roles(muscle),
+                                              p.random_seed);
+        anatomy::assign_motor_units(pool, fibres);
+      }
+    times["motor_units_s"] = seconds_since(start);
+  }
+
+  Recruitment build_recruitment(const SimulationParameters &p, const unsigned int n_motor_units)
+  {
+    Recruitment r;
+    if (p.recruitment.firing_times_file.empty())
+      r.drive = p.recruitment.make_drive();
+    r.source = p.recruitment.make_firing_source(n_motor_units, p.random_seed);
+    r.dt     = p.coupling.time_step;
+    r.t_end  = p.coupling.end_time > 0 ? p.coupling.end_time
+                                       : (r.drive ? r.drive->end_time() : p.recruitment.end_time);
+    if (r.t_end < r.dt)
+      throw InputError("the run is shorter (" + format(r.t_end) +
+                       " ms) than one Coupling/Time step (" + format(r.dt) + " ms)");
+    return r;
+  }
+
+  std::array<fiber::FibreCellModel, 2> build_cell_models(const SimulationParameters &p,
+                                                         const std::string &output_dir,
+                                                         std::ostream *log)
+  {
+    const char *type_names[2] = {"slow", "fast"};
+    io::create_directories(output_dir); // for rest_state.json
+    std::array<fiber::FibreCellModel, 2> cells;
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        bool rest_computed = false;
+        cells[k]           = fiber::fibre_cell_model(type_names[k],
+                                           p.fibres,
+                                           p.coupling.rest_choice(),
+                                           output_dir + "/rest_state.json",
+                                           &rest_computed);
+        if (log)
+          *log << "  rest state of " << type_names[k] << " fibres: " << cells[k].rest.describe()
+               << (rest_computed ? "" : ", cached") << std::endl;
+        if (!cells[k].model->has_crossbridges())
+          throw InputError("Fibres/Cell model " + std::string(type_names[k]) + ": the model '" +
+                           cells[k].model->name() +
+                           "' has no crossbridge states A_1 and A_2, which the coupled run "
+                           "homogenizes into the active stress (SPEC.md section 8)");
+      }
+    return cells;
+  }
+
+  std::array<A2Range, 2> build_A2_ranges(const SimulationParameters &p,
+                                         const std::array<fiber::FibreCellModel, 2> &cells,
+                                         const anatomy::MotorUnitPool &pool,
+                                         const std::string &output_dir,
+                                         std::ostream *log,
+                                         std::array<bool, 2> &computed)
+  {
+    const char *type_names[2] = {"slow", "fast"};
+    const unsigned int m      = pool.motor_units.size();
+    io::create_directories(output_dir);
+    std::array<A2Range, 2> range;
+    const double given[2] = {p.coupling.A2_max_slow, p.coupling.A2_max_fast};
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        const unsigned int a2 = cells[k].model->state_index("A_2");
+        if (given[k] > 0)
+          range[k] = {given[k], cells[k].rest_state[a2]};
+        else
+          {
+            // Only the types that occur need a tetanus.
+            const bool used = k == 0 ? pool.n_slow > 0 : pool.n_slow < m;
+            if (!used)
+              {
+                range[k] = {1.0, cells[k].rest_state[a2]};
+                continue;
+              }
+            if (log)
+              *log << "  A_2^max of " << type_names[k] << " fibres: " << std::flush;
+            range[k] = cached_A2_range(cells[k],
+                                       p.coupling.tetanus_rate,
+                                       p.coupling.tetanus_duration,
+                                       output_dir + "/a2_max.json",
+                                       &computed[k]);
+            if (log)
+              *log << range[k].A2_max << " uM (rest " << range[k].A2_rest << " uM"
+                   << (computed[k] ? ", tetanus" : ", cached") << ")" << std::endl;
+          }
+        if (p.coupling.subtract_rest && !(range[k].A2_max > range[k].A2_rest))
+          throw InputError(std::string("Coupling/A2 max ") + type_names[k] +
+                           " must exceed the resting A_2 (" + format(range[k].A2_rest) +
+                           " uM) with Coupling/Subtract resting A2 = true");
+      }
+    return range;
+  }
+
+  void build_cables(const SimulationParameters &p,
+                    const anatomy::FibreSet &fibres,
+                    const anatomy::MotorUnitPool &pool,
+                    const std::array<fiber::FibreCellModel, 2> &cells,
+                    Cables &c)
+  {
+    const unsigned int m = pool.motor_units.size();
+    c.cables_of_mu.assign(m, {});
+    const double h    = 1.0 / p.fibres.points_per_mm;
+    c.representatives = std::make_unique<RepresentativeFibres>(fibres, m, h);
+    auto type_of      = [&](const unsigned int mu) {
+      return anatomy::type_code(pool.motor_units[mu].type);
+    };
+    if (!p.coupling.every_fibre)
+      for (unsigned int mu = 0; mu < m; ++mu)
+        {
+          const unsigned int k = c.group.add(fiber::make_fibre(cells[type_of(mu)],
+                                                               p.fibres,
+                                                               c.representatives->cable_length(mu),
+                                                               p.fibres.points_per_mm));
+          c.cable_mu.push_back(mu);
+          c.cable_fibre.push_back(c.representatives->representative_fibre(mu));
+          c.cables_of_mu[mu].push_back(k);
+        }
+    else
+      for (unsigned int f = 0; f < fibres.fibres.size(); ++f)
+        {
+          const unsigned int mu = fibres.fibres[f].motor_unit;
+          const unsigned int k  = c.group.add(fiber::make_fibre(
+            cells[type_of(mu)], p.fibres, fibres.fibres[f].arc_length, p.fibres.points_per_mm));
+          c.cable_mu.push_back(mu);
+          c.cable_fibre.push_back(f);
+          c.cables_of_mu[mu].push_back(k);
+        }
+  }
+
+  mechanics::MaterialConstants multiscale_material_constants(const SimulationParameters &p)
+  {
+    mechanics::MaterialConstants constants = mechanics::MaterialConstants::from(p.mechanics);
+    constants.multiscale                   = true;
+    constants.A2_max                       = {1.0};
+    constants.A2_rest                      = {0.0};
+    constants.subtract_rest_A2             = false;
+    return constants;
+  }
+
+  std::unique_ptr<mechanics::QuasiStaticSolver> build_mechanics(const SimulationParameters &p,
+                                                                const anatomy::MuscleMesh &muscle)
+  {
+    return std::make_unique<mechanics::QuasiStaticSolver>(
+      muscle, multiscale_material_constants(p), mechanics::SolverSettings::from(p.mechanics));
+  }
+
+  std::unique_ptr<ActivationTransfer>
+  build_activation_transfer(const SimulationParameters &p,
+                            const anatomy::FibreSet &fibres,
+                            const Cables &cables,
+                            const std::vector<mechanics::GaussPoint> &gauss_points,
+                            const unsigned int n_elements)
+  {
+    const fiber::FibreGroup &group = cables.group;
+    std::vector<unsigned int> n_nodes(group.n_fibres());
+    std::vector<double> length(group.n_fibres());
+    for (unsigned int k = 0; k < group.n_fibres(); ++k)
+      n_nodes[k] = group[k].n_nodes(), length[k] = group[k].length();
+    std::vector<CableSample> samples =
+      p.coupling.every_fibre
+        ? ActivationTransfer::every_fibre_samples(fibres, cables.cable_fibre, n_nodes, length)
+        : ActivationTransfer::representative_samples(*cables.representatives, n_nodes);
+    return std::make_unique<ActivationTransfer>(
+      fibres, std::move(samples), std::move(n_nodes), gauss_points, n_elements);
+  }
+} // namespace musculus::coupling::setup
