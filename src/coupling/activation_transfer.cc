@@ -106,8 +106,8 @@ namespace musculus::coupling
     return samples;
   }
 
-  std::vector<double> ActivationTransfer::to_fibre_points(
-    const std::vector<std::vector<double>> &cable_values) const
+  std::vector<double>
+  ActivationTransfer::to_fibre_points(const std::vector<std::vector<double>> &cable_values) const
   {
     if (cable_values.size() != cable_n_nodes.size())
       throw std::logic_error("ActivationTransfer: fields of " +

@@ -59,10 +59,11 @@ namespace musculus::coupling
      * once), has cable_n_nodes[k] nodes evenly spaced over cable_length[k] (mm), and its midpoint
      * is the fibre's (RepresentativeFibres::signed_distances).
      */
-    static std::vector<CableSample> every_fibre_samples(const anatomy::FibreSet &fibres,
-                                                        const std::vector<unsigned int> &cable_fibre,
-                                                        const std::vector<unsigned int> &cable_n_nodes,
-                                                        const std::vector<double> &cable_length);
+    static std::vector<CableSample>
+    every_fibre_samples(const anatomy::FibreSet &fibres,
+                        const std::vector<unsigned int> &cable_fibre,
+                        const std::vector<unsigned int> &cable_n_nodes,
+                        const std::vector<double> &cable_length);
 
     std::size_t n_fibre_points() const { return samples.size(); }
     std::size_t n_gauss_points() const { return gauss_slot.size(); }
@@ -73,8 +74,8 @@ namespace musculus::coupling
     /// Stage 2: fibre-point values -> Gauss points (passive elements: 0).
     std::vector<double> to_gauss_points(const std::vector<double> &fibre_point_values) const;
     /// Both stages.
-    std::vector<double> cables_to_gauss_points(
-      const std::vector<std::vector<double>> &cable_values) const
+    std::vector<double>
+    cables_to_gauss_points(const std::vector<std::vector<double>> &cable_values) const
     {
       return to_gauss_points(to_fibre_points(cable_values));
     }

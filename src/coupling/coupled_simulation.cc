@@ -18,8 +18,6 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <iostream>
-#include "anatomy/muscle_mesh.h"
 #include <cmath>
 #include <optional>
 
@@ -42,9 +40,9 @@ namespace musculus::coupling
     }
 
     /// The checkpoint's payload layout; raise the version with every change of write_checkpoint().
-    constexpr const char *checkpoint_format       = "musculus coupled run";
-    constexpr std::uint32_t checkpoint_version    = 3;
-    constexpr const char *checkpoint_file         = "/checkpoint.bin";
+    constexpr const char *checkpoint_format    = "musculus coupled run";
+    constexpr std::uint32_t checkpoint_version = 3;
+    constexpr const char *checkpoint_file      = "/checkpoint.bin";
   } // namespace
 
   /// Everything a coupled run owns, in the order it is built.
@@ -93,8 +91,8 @@ namespace musculus::coupling
     RunRecord record;
 
     double t = 0, t_end = 0, dt = 1;
-    unsigned long step   = 0;
-    double rest_force    = 0;
+    unsigned long step = 0;
+    double rest_force  = 0;
     std::array<mechanics::AttachmentForce, 2> force;
     unsigned long n_newton = 0;
   };
@@ -135,14 +133,13 @@ namespace musculus::coupling
     if (log)
       *log << "musculus run: " << muscle.source << ", " << muscle.elements.size() << " elements, "
            << fibres.fibres.size() << " fibres ("
-           << (p.anatomy.fibre_file.empty()
-                 ? "d = " + io::format_number(fibres.diameter, 4) + " mm"
-                 : "given")
+           << (p.anatomy.fibre_file.empty() ? "d = " + io::format_number(fibres.diameter, 4) + " mm"
+                                            : "given")
            << "), " << m << " MUs (" << mu_pool.n_slow << " slow)" << std::endl;
 
     // Cell models and A_2^max per type (SPEC.md sections 4, 8).
-    auto start                  = Clock::now();
-    cells                       = setup::build_cell_models(p, options.output_dir, log);
+    auto start                   = Clock::now();
+    cells                        = setup::build_cell_models(p, options.output_dir, log);
     setup_times["cell_models_s"] = seconds_since(start);
     start                        = Clock::now();
     a2_range = setup::build_A2_ranges(p, cells, mu_pool, options.output_dir, log, a2_computed);
@@ -163,21 +160,6 @@ namespace musculus::coupling
     transfer = setup::build_activation_transfer(
       p, fibres, cables, solver->gauss_points(), muscle.elements.size());
     setup_times["homogenization_s"] = seconds_since(start);
-    { // TEMPORARY CHECK
-      const auto &gp = solver->gauss_points();
-      std::vector<std::vector<dealii::Point<3>>> by_element(muscle.elements.size());
-      double max_d = 0;
-      for (const auto &g : gp)
-        {
-          by_element[g.element].push_back(anatomy::map_to_physical(muscle.elements[g.element], g.xi));
-          max_d = std::max(max_d, by_element[g.element].back().distance(g.X));
-        }
-      Homogenization old(fibres, by_element);
-      std::size_t n_diff = 0;
-      for (std::size_t i = 0; i < old.n_fibre_points(); ++i)
-        n_diff += old.gauss_point_of(i) != transfer->homogenization().gauss_point_of(i);
-      std::cerr << "TEMPCHECK max |X - map| = " << max_d << ", points mapped differently: " << n_diff << " of " << old.n_fibre_points() << std::endl;
-    }
     if (log)
       *log << "  " << cables.group.n_fibres() << " cables, " << transfer->n_fibre_points()
            << " fibre points, " << transfer->n_gauss_points() << " Gauss points, "
@@ -193,8 +175,8 @@ namespace musculus::coupling
     for (unsigned int k = 0; k < group.n_fibres(); ++k)
       {
         const fiber::Fibre &fibre = group[k];
-        const unsigned int type   = anatomy::type_code(mu_pool.motor_units[cables.cable_mu[k]].type);
-        const A2Range &r          = a2_range[type];
+        const unsigned int type = anatomy::type_code(mu_pool.motor_units[cables.cable_mu[k]].type);
+        const A2Range &r        = a2_range[type];
         // a = A_2 / A_2^max, or (A_2 - A_2^rest) / (A_2^max - A_2^rest) (SPEC.md section 8).
         const double a0    = p.coupling.subtract_rest ? r.A2_rest : 0.0;
         const double scale = 1.0 / (r.A2_max - a0);
@@ -357,7 +339,7 @@ namespace musculus::coupling
     if (s.options.progress)
       progress = std::make_unique<io::Progress>(s.t_end, "musculus run");
     auto force_text = [&s] { return "F = " + io::format_number(s.force[0].along_line, 4) + " N"; };
-    bool stopped = false;
+    bool stopped    = false;
     while (s.step < n_steps)
       {
         // SPEC.md section 10, one mechanics increment (t, t + dt]:
@@ -469,25 +451,25 @@ namespace musculus::coupling
     j["parameter_file"] = options.parameter_file;
     j["mesh_source"]    = muscle.source;
     j["parameters"]     = {
-      {"random_seed", p.random_seed},
-      {"fibre_diameter_mm", fibres.diameter},
-      {"fibre_file", p.anatomy.fibre_file},
-      {"grid_spacing_mm", fibres.spacing},
-      {"cable_points_per_mm", p.fibres.points_per_mm},
-      {"n_motor_units", p.motor_units.n_motor_units},
-      {"coupling_time_step_ms", dt},
-      {"end_time_ms", t_end},
-      {"drive",
+          {"random_seed", p.random_seed},
+          {"fibre_diameter_mm", fibres.diameter},
+          {"fibre_file", p.anatomy.fibre_file},
+          {"grid_spacing_mm", fibres.spacing},
+          {"cable_points_per_mm", p.fibres.points_per_mm},
+          {"n_motor_units", p.motor_units.n_motor_units},
+          {"coupling_time_step_ms", dt},
+          {"end_time_ms", t_end},
+          {"drive",
        drive ? drive->description() : "firing times from " + p.recruitment.firing_times_file},
-      {"every_fibre", p.coupling.every_fibre},
-      {"rest_state", cell::to_string(p.coupling.rest_state)},
-      {"relaxation_time_ms", p.coupling.relaxation_time},
-      {"subtract_resting_A2", p.coupling.subtract_rest},
-      {"A2_max_uM", {{"slow", a2_range[0].A2_max}, {"fast", a2_range[1].A2_max}}},
-      {"A2_rest_uM", {{"slow", a2_range[0].A2_rest}, {"fast", a2_range[1].A2_rest}}},
-      {"force_transmission", p.mechanics.force_transmission},
-      {"sigma_ten_MPa", p.mechanics.sigma_ten_MPa},
-      {"threads", p.n_threads}};
+          {"every_fibre", p.coupling.every_fibre},
+          {"rest_state", cell::to_string(p.coupling.rest_state)},
+          {"relaxation_time_ms", p.coupling.relaxation_time},
+          {"subtract_resting_A2", p.coupling.subtract_rest},
+          {"A2_max_uM", {{"slow", a2_range[0].A2_max}, {"fast", a2_range[1].A2_max}}},
+          {"A2_rest_uM", {{"slow", a2_range[0].A2_rest}, {"fast", a2_range[1].A2_rest}}},
+          {"force_transmission", p.mechanics.force_transmission},
+          {"sigma_ten_MPa", p.mechanics.sigma_ten_MPa},
+          {"threads", p.n_threads}};
     unsigned long n_cable_points = 0;
     for (unsigned int k = 0; k < cables.group.n_fibres(); ++k)
       n_cable_points += cables.group[k].n_nodes();

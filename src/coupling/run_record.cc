@@ -197,7 +197,7 @@ namespace musculus::coupling
   nlohmann::json RunRecord::force_statistics() const
   {
     const std::vector<double> time = column("t_ms"), F = column("force_N"),
-                              F_rest = column("force_above_rest_N"),
+                              F_rest    = column("force_above_rest_N"),
                               magnitude = column("force_magnitude_N");
     // The two attachments' reactions balance without body forces: their sum measures the error.
     const std::vector<double> r[2][3] = {

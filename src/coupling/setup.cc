@@ -152,9 +152,8 @@ namespace musculus::coupling::setup
     return r;
   }
 
-  std::array<fiber::FibreCellModel, 2> build_cell_models(const SimulationParameters &p,
-                                                         const std::string &output_dir,
-                                                         std::ostream *log)
+  std::array<fiber::FibreCellModel, 2>
+  build_cell_models(const SimulationParameters &p, const std::string &output_dir, std::ostream *log)
   {
     const char *type_names[2] = {"slow", "fast"};
     io::create_directories(output_dir); // for rest_state.json

@@ -81,18 +81,24 @@ namespace musculus::io
       return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
 
-    CheckpointHeader parse_header(const std::string &filename,
-                                  const std::string &bytes,
-                                  Cursor &cursor)
+    CheckpointHeader
+    parse_header(const std::string &filename, const std::string &bytes, Cursor &cursor)
     {
       const std::string expected = magic;
       std::uint64_t length       = 0;
       if (bytes.size() >= sizeof(length))
         std::memcpy(&length, bytes.data(), sizeof(length));
+      // The checkpoints before this archive began with "musculus-coupled-checkpoint-N".
+      if (length > 0 && length <= 64 && bytes.size() >= sizeof(length) + length &&
+          bytes.compare(sizeof(length), 9, "musculus-") == 0 &&
+          bytes.compare(sizeof(length), length, expected) != 0)
+        throw InputError("checkpoint '" + filename + "' is of an older format ('" +
+                         bytes.substr(sizeof(length), length) + "', before '" + magic +
+                         "'): it cannot be continued by this program");
       if (length != expected.size() || bytes.size() < sizeof(length) + expected.size() ||
           bytes.compare(sizeof(length), expected.size(), expected) != 0)
-        throw InputError("'" + filename + "' is not a musculus checkpoint (it does not start with '" +
-                         magic + "')");
+        throw InputError("'" + filename +
+                         "' is not a musculus checkpoint (it does not start with '" + magic + "')");
       cursor.position = sizeof(length) + expected.size();
       CheckpointHeader header;
       header.format         = cursor.get_text("format name", 4096);
@@ -227,7 +233,8 @@ namespace musculus::io
   {
     if (!payload || remaining() != 0)
       throw InputError("checkpoint '" + filename + "' is damaged: " +
-                       (payload ? std::to_string(remaining()) + " bytes of its payload were not read"
-                                : std::string("its payload could not be read")));
+                       (payload
+                          ? std::to_string(remaining()) + " bytes of its payload were not read"
+                          : std::string("its payload could not be read")));
   }
 } // namespace musculus::io

@@ -10,15 +10,16 @@ namespace musculus::io
 {
   /**
    * 64-bit FNV-1a hash of @p bytes (offset basis 14695981039346656037, prime 1099511628211): a
-   * fixed function of the bytes alone, the same on every run, build and platform (unlike std::hash).
+   * fixed function of the bytes alone, the same on every run, build and platform (unlike
+   * std::hash).
    */
   std::uint64_t fnv1a_64(const std::string &bytes);
 
   /// What a checkpoint says it holds: checked on reading before anything of the payload is used.
   struct CheckpointHeader
   {
-    std::string format;              ///< what the payload is, e.g. "musculus coupled run"
-    std::uint32_t version       = 0; ///< the payload's layout; raised on every change of it
+    std::string format;               ///< what the payload is, e.g. "musculus coupled run"
+    std::uint32_t version        = 0; ///< the payload's layout; raised on every change of it
     std::uint64_t parameter_hash = 0; ///< fnv1a_64 of the parameters the state was computed with
   };
 
@@ -59,8 +60,8 @@ namespace musculus::io
 
   /**
    * Reads a checkpoint written by CheckpointWriter. The constructor refuses (InputError naming the
-   * file, what was expected and what was found) a file that is missing, not a checkpoint, of another
-   * format or version, written with other parameters (another parameter hash), truncated or
+   * file, what was expected and what was found) a file that is missing, not a checkpoint, of
+   * another format or version, written with other parameters (another parameter hash), truncated or
    * damaged (checksum); the get functions refuse reading past the payload's end.
    */
   class CheckpointReader

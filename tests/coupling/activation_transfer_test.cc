@@ -82,7 +82,7 @@ TEST(ActivationTransfer, RepresentativeGridIsTheCablesOwn)
     for (int k = 0; k < 400; ++k)
       {
         const double h = 1.0 / ppm, length = 3.0 + 0.1373 * k;
-        const auto n   = static_cast<unsigned int>(std::lround(length / 0.0625));
+        const auto n = static_cast<unsigned int>(std::lround(length / 0.0625));
         FibreSet set;
         set.fibres.push_back(straight_fibre(0.0, n + 1, length / n, 0));
         const RepresentativeFibres r(set, 1, h);
@@ -96,8 +96,8 @@ TEST(ActivationTransfer, RepresentativeGridIsTheCablesOwn)
 // Cables -> fibre points is the representatives' map, bit for bit (one cable per MU).
 TEST(ActivationTransfer, RepresentativeSamplesAreTheRepresentativesMap)
 {
-  const double h      = 0.25;
-  const FibreSet set  = two_elements(h);
+  const double h     = 0.25;
+  const FibreSet set = two_elements(h);
   const RepresentativeFibres r(set, 2, h);
   const std::vector<unsigned int> n_nodes{r.n_cable_points(0), r.n_cable_points(1)};
   const ActivationTransfer transfer(
@@ -130,10 +130,11 @@ TEST(ActivationTransfer, EveryFibreSamplesInterpolateAtTheSignedDistance)
   for (unsigned int k = 0; k < 3; ++k)
     cables.push_back(node_values(n_nodes[k], 0.5 * k));
   const std::vector<double> values = transfer.to_fibre_points(cables);
-  std::size_t offset = 0;
+  std::size_t offset               = 0;
   for (unsigned int f = 0; f < set.fibres.size(); ++f)
     {
-      const unsigned int k = std::find(cable_fibre.begin(), cable_fibre.end(), f) - cable_fibre.begin();
+      const unsigned int k =
+        std::find(cable_fibre.begin(), cable_fibre.end(), f) - cable_fibre.begin();
       const std::vector<double> d = RepresentativeFibres::signed_distances(set.fibres[f]);
       for (std::size_t q = 0; q < d.size(); ++q)
         EXPECT_EQ(values[offset + q], interpolate(cables[k], length[k], 0.5 * length[k] + d[q]));
@@ -159,7 +160,7 @@ TEST(ActivationTransfer, GaussPointValuesAreTheHomogenizationInTheSolversOrder)
   std::vector<std::vector<dealii::Point<3>>> by_element(2);
   for (const auto &x : g)
     by_element[x.element].push_back(x.X);
-  const auto expected = Homogenization(set, by_element).apply(point_values, 0.0);
+  const auto expected              = Homogenization(set, by_element).apply(point_values, 0.0);
   const std::vector<double> values = transfer.to_gauss_points(point_values);
   ASSERT_EQ(values.size(), g.size());
   std::vector<unsigned int> seen(2, 0);

@@ -105,6 +105,31 @@ namespace
     EXPECT_EQ(count_lines(full + "/firings.csv"), count_lines(dir + "/firings.csv"));
   }
 
+  // A checkpoint continues only the run it was written by: resuming with other parameters is
+  // refused (exit status 1, a message naming the checkpoint) before any output changes. If it were
+  // accepted, the continued curve would mix two models.
+  TEST(CoupledRun, ResumeWithChangedParametersIsRefused)
+  {
+    const std::string dir = scratch_dir("resume-changed");
+    std::string out;
+    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                            " -q --no-plot --stop-at 3 -o " + dir,
+                          &out),
+              0)
+      << out;
+    const std::size_t rows = count_lines(dir + "/force.csv");
+    const int rc           = run_command(program() + " run -q --no-plot --resume " + dir +
+                                 " -p 'Coupling/Tetanus duration=400'",
+                               &out);
+    EXPECT_EQ(rc, 1) << out;
+    EXPECT_NE(out.find(dir + "/checkpoint.bin"), std::string::npos) << out;
+    EXPECT_NE(out.find("other parameters"), std::string::npos) << out;
+    EXPECT_EQ(count_lines(dir + "/force.csv"), rows) << "the refused resume wrote force rows";
+    // The same parameters are accepted.
+    EXPECT_EQ(run_command(program() + " run -q --no-plot --stop-at 4 --resume " + dir, &out), 0)
+      << out;
+  }
+
   // A self-contradicting parameter file fails at once with a message naming the entries, and
   // before any output is written.
   TEST(CoupledRun, BadInputsFailBeforeWork)

@@ -152,11 +152,23 @@ TEST(CheckpointArchive, DamagedPayloadIsRefused)
 
 TEST(CheckpointArchive, MissingFileAndOtherFilesAreRefused)
 {
-  EXPECT_NE(error_of([&] { CheckpointReader(scratch_file("none.bin"), header); })
-              .find("cannot be read"),
+  EXPECT_NE(error_of([&] {
+              CheckpointReader(scratch_file("none.bin"), header);
+            }).find("cannot be read"),
             std::string::npos);
   const std::string file = scratch_file("text.bin");
   std::ofstream(file) << "time_ms,force_N\n0,1\n";
   EXPECT_NE(error_of([&] { CheckpointReader(file, header); }).find("not a musculus checkpoint"),
+            std::string::npos);
+  // A checkpoint of the format before this archive (a length-prefixed magic, then the state).
+  const std::string old = scratch_file("old.bin");
+  {
+    std::ofstream out(old, std::ios::binary);
+    const std::string magic = "musculus-coupled-checkpoint-2";
+    const std::uint64_t n   = magic.size();
+    out.write(reinterpret_cast<const char *>(&n), sizeof(n));
+    out << magic << "state";
+  }
+  EXPECT_NE(error_of([&] { CheckpointReader(old, header); }).find("older format"),
             std::string::npos);
 }
