@@ -517,16 +517,6 @@ namespace musculus::coupling
     return impl->cables.group.n_fibres();
   }
 
-  double CoupledSimulation::time() const
-  {
-    return impl->t;
-  }
-
-  const std::array<A2Range, 2> &CoupledSimulation::A2_ranges() const
-  {
-    return impl->a2_range;
-  }
-
   void CoupledSimulation::advance_fibres_only(const double t_stop)
   {
     Impl &s                     = *impl;

@@ -2,7 +2,6 @@
 
 #include "anatomy/motor_unit_parameters.h"
 #include "anatomy/parameters.h"
-#include "coupling/a2_max.h"
 #include "coupling/parameters.h"
 #include "fiber/parameters.h"
 #include "mechanics/parameters.h"
@@ -10,7 +9,6 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include <array>
 #include <atomic>
 #include <cstdint>
 #include <iosfwd>
@@ -102,10 +100,8 @@ namespace musculus::coupling
     /// per Gauss point in the solver's order.
     void homogenized_activation(std::vector<double> &a, std::vector<double> &s) const;
 
+    /// The number of simulated fibres (one per MU, or every fibre).
     unsigned int n_cables() const;
-    double time() const;
-    /// A_2^max and A_2^rest per type (0 slow, 1 fast).
-    const std::array<A2Range, 2> &A2_ranges() const;
     /// Advances to @p t_end (whole steps) without any output (for tests of the coupling itself).
     void advance_fibres_only(double t_end);
 
