@@ -23,25 +23,20 @@ namespace musculus::coupling::setup
     {
       return std::chrono::duration<double>(Clock::now() - start).count();
     }
-
-    /// Messages print numbers with 4 significant digits.
-    std::string format(const double x)
-    {
-      return io::format_number(x, 4);
-    }
   } // namespace
 
   unsigned long steps_per(const double interval, const double dt, const std::string &entry)
   {
     if (interval < dt * (1 - 1e-9))
-      throw InputError("Output/" + entry + " = " + format(interval) +
-                       " ms is smaller than Coupling/Time step = " + format(dt) +
+      throw InputError("Output/" + entry + " = " + io::format_number(interval, 4) +
+                       " ms is smaller than Coupling/Time step = " + io::format_number(dt, 4) +
                        " ms: outputs are written at the end of a coupling step, so the interval "
                        "must be a multiple of the step");
     const double ratio = interval / dt;
     if (std::abs(ratio - std::round(ratio)) > 1e-6 * ratio)
-      throw InputError("Output/" + entry + " = " + format(interval) +
-                       " ms is not a multiple of Coupling/Time step = " + format(dt) + " ms");
+      throw InputError("Output/" + entry + " = " + io::format_number(interval, 4) +
+                       " ms is not a multiple of Coupling/Time step = " + io::format_number(dt, 4) +
+                       " ms");
     return static_cast<unsigned long>(std::round(ratio));
   }
 
@@ -56,8 +51,9 @@ namespace musculus::coupling::setup
     if (p.output.checkpoint_interval > 0)
       steps_per(p.output.checkpoint_interval, step, "Checkpoint interval");
     if (p.coupling.end_time > 0 && p.coupling.end_time < step)
-      throw InputError("Coupling/End time = " + format(p.coupling.end_time) +
-                       " ms is shorter than one Coupling/Time step = " + format(step) + " ms");
+      throw InputError(
+        "Coupling/End time = " + io::format_number(p.coupling.end_time, 4) +
+        " ms is shorter than one Coupling/Time step = " + io::format_number(step, 4) + " ms");
     if (p.motor_units.n_motor_units < 1)
       throw InputError("Motor units/Number of motor units must be at least 1");
     if (p.fibres.points_per_mm < 1)
@@ -81,9 +77,10 @@ namespace musculus::coupling::setup
               lo[d] = std::min(lo[d], x[d]), hi[d] = std::max(hi[d], x[d]);
         const double extent = std::min({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]});
         if (p.anatomy.fibre_diameter > extent)
-          throw InputError("Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
-                           " mm is larger than the muscle (its smallest extent is " +
-                           format(extent) + " mm): no fibres can be embedded");
+          throw InputError(
+            "Anatomy/Fibre diameter = " + io::format_number(p.anatomy.fibre_diameter, 4) +
+            " mm is larger than the muscle (its smallest extent is " +
+            io::format_number(extent, 4) + " mm): no fibres can be embedded");
       }
     return muscle;
   }
@@ -120,12 +117,14 @@ namespace musculus::coupling::setup
         times["fibres_s"] = seconds_since(start);
         if (fibres.fibres.empty())
           throw InputError("no fibre could be embedded with Anatomy/Fibre diameter = " +
-                           format(p.anatomy.fibre_diameter) + " mm in " + muscle.source);
+                           io::format_number(p.anatomy.fibre_diameter, 4) + " mm in " +
+                           muscle.source);
         if (p.motor_units.n_motor_units > fibres.fibres.size())
           throw InputError(
             "Motor units/Number of motor units = " + std::to_string(p.motor_units.n_motor_units) +
             " is more than the " + std::to_string(fibres.fibres.size()) +
-            " fibres embedded at Anatomy/Fibre diameter = " + format(p.anatomy.fibre_diameter) +
+            " fibres embedded at Anatomy/Fibre diameter = " +
+            io::format_number(p.anatomy.fibre_diameter, 4) +
             " mm: every MU needs at least one fibre");
         start = Clock::now();
         pool  = anatomy::build_motor_unit_pool(fibres,
@@ -147,8 +146,8 @@ namespace musculus::coupling::setup
     r.t_end  = p.coupling.end_time > 0 ? p.coupling.end_time
                                        : (r.drive ? r.drive->end_time() : p.recruitment.end_time);
     if (r.t_end < r.dt)
-      throw InputError("the run is shorter (" + format(r.t_end) +
-                       " ms) than one Coupling/Time step (" + format(r.dt) + " ms)");
+      throw InputError("the run is shorter (" + io::format_number(r.t_end, 4) +
+                       " ms) than one Coupling/Time step (" + io::format_number(r.dt, 4) + " ms)");
     return r;
   }
 
@@ -217,7 +216,8 @@ namespace musculus::coupling::setup
           }
         if (p.coupling.subtract_rest && !(range[k].A2_max > range[k].A2_rest))
           throw InputError(std::string("Coupling/A2 max ") + type_names[k] +
-                           " must exceed the resting A_2 (" + format(range[k].A2_rest) +
+                           " must exceed the resting A_2 (" +
+                           io::format_number(range[k].A2_rest, 4) +
                            " uM) with Coupling/Subtract resting A2 = true");
       }
     return range;
