@@ -68,7 +68,7 @@ namespace musculus::coupling
    *
    * **Fibre types at a Gauss point.** A Gauss point may average slow and fast fibres, while A_2^max
    * is per type. The driver therefore homogenizes the normalized \f$a = A_2/A_2^{max}(type)\f$ (or
-   * \f$(A_2 - A_2^{rest})/(A_2^{max} - A_2^{rest})\f$) and the sum \f$s = A_1 + A_2\f$, and gives
+   * \f$(A_2 - A_2^{rest})/(A_2^{max} - A_2^{rest})\f$) and the sum \f$s = A_1 + A_2\f$, and
    * gives the material exactly these: ActiveState{attached_crossbridges_uM = s, normalized_A2 = a},
    * the terms (A_1 + A_2)/c_trop = s/c_trop and A_2/A_2^max = a of SPEC.md section 8. The coupling
    * is the one place A_2 is normalized.
