@@ -16,21 +16,15 @@ namespace musculus::fiber
   namespace
   {
     constexpr unsigned int lanes = cell::Batch::size;
-
-    /// Numbers in messages, as an ostream prints them.
-    std::string number(const double x)
-    {
-      return io::format_number(x);
-    }
   } // namespace
 
   unsigned int FibreSpec::n_nodes() const
   {
     if (!(points_per_mm >= 1))
-      throw InputError("fibre resolution " + number(points_per_mm) +
+      throw InputError("fibre resolution " + io::format_number(points_per_mm) +
                        " points per mm is below the minimum of 1 point per mm (SPEC.md section 5)");
     if (!(length > 0))
-      throw InputError("fibre length " + number(length) + " mm must be positive");
+      throw InputError("fibre length " + io::format_number(length) + " mm must be positive");
     const double intervals = std::max(1.0, std::round(length * points_per_mm));
     return static_cast<unsigned int>(intervals) + 1;
   }
@@ -69,9 +63,10 @@ namespace musculus::fiber
     // pitfall.
     const double cell_C_m = cell_model->membrane_capacitance() / mm2_per_cm2;
     if (std::abs(cell_C_m - fibre_spec.cable.C_m) > 1e-9 * std::abs(fibre_spec.cable.C_m))
-      throw InputError("the cell model's C_m (" + number(cell_model->membrane_capacitance()) +
-                       " uF/cm^2) differs from the fibre's (" + number(fibre_spec.cable.C_m) +
-                       " uF/mm^2); call with_fibre_capacitance on the model");
+      throw InputError(
+        "the cell model's C_m (" + io::format_number(cell_model->membrane_capacitance()) +
+        " uF/cm^2) differs from the fibre's (" + io::format_number(fibre_spec.cable.C_m) +
+        " uF/mm^2); call with_fibre_capacitance on the model");
     if (!(fibre_spec.numerics.time_step > 0))
       throw InputError("fibre time step must be positive");
     if (cell_model->has_crossbridges())
@@ -110,15 +105,16 @@ namespace musculus::fiber
     std::sort(times.begin(), times.end());
     for (const double f : times)
       if (!std::isfinite(f) || f < 0)
-        throw InputError("firing time " + number(f) + " ms is not a non-negative number");
+        throw InputError("firing time " + io::format_number(f) +
+                         " ms is not a non-negative number");
     firings = std::move(times);
   }
 
   void Fibre::add_firing(const double time)
   {
     if (!std::isfinite(time) || time < t - 1e-12)
-      throw InputError("firing time " + number(time) + " ms is before the fibre's current time " +
-                       number(t) + " ms");
+      throw InputError("firing time " + io::format_number(time) +
+                       " ms is before the fibre's current time " + io::format_number(t) + " ms");
     firings.insert(std::upper_bound(firings.begin(), firings.end(), time), time);
   }
 
@@ -213,8 +209,8 @@ namespace musculus::fiber
   void Fibre::advance(const double t_end)
   {
     if (t_end < t - 1e-12)
-      throw InputError("cannot advance a fibre backwards, from " + number(t) + " to " +
-                       number(t_end) + " ms");
+      throw InputError("cannot advance a fibre backwards, from " + io::format_number(t) + " to " +
+                       io::format_number(t_end) + " ms");
     if (t_end <= t)
       return;
     if (fibre_spec.numerics.method == TimeMethod::reference)
@@ -238,8 +234,8 @@ namespace musculus::fiber
         if (!std::isfinite(state(s)[i]))
           throw SolverError("state " + cell_model->state_info()[s].name +
                             " is not finite at node " + std::to_string(i) +
-                            " (x = " + number(position(i)) + " mm) by t = " + number(t) + " ms; " +
-                            step_advice());
+                            " (x = " + io::format_number(position(i)) +
+                            " mm) by t = " + io::format_number(t) + " ms; " + step_advice());
   }
 
   void Fibre::advance_uniform(const double t_end)
@@ -322,8 +318,9 @@ namespace musculus::fiber
                 const double slope = (V[i] - v_old[i]) / span;
                 if (!std::isfinite(slope))
                   throw SolverError("membrane potential is not finite at node " +
-                                    std::to_string(i) + " (x = " + number(position(i)) +
-                                    " mm) at t = " + number(t + h) + " ms; " + step_advice());
+                                    std::to_string(i) + " (x = " + io::format_number(position(i)) +
+                                    " mm) at t = " + io::format_number(t + h) + " ms; " +
+                                    step_advice());
                 detectors[i].add_sample(t + 0.5 * h, slope, num.upstroke_threshold);
                 max_slope = std::max(max_slope, std::abs(slope));
               }
@@ -355,7 +352,7 @@ namespace musculus::fiber
   {
     return multirate() ? "reduce Fibres/Cell time step, or Fibres/Rest time step (the cell step of "
                          "quiescent parts, " +
-                           number(fibre_spec.numerics.rest_time_step) + " ms)"
+                           io::format_number(fibre_spec.numerics.rest_time_step) + " ms)"
                        : "reduce Fibres/Cell time step";
   }
 
