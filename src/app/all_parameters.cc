@@ -1,24 +1,25 @@
 #include "app/all_parameters.h"
 
 #include "io/input_error.h"
+#include "io/number_format.h"
 #include "io/parameter_file.h"
 
 namespace musculus
 {
   void GeneralParameters::declare_parameters(dealii::ParameterHandler &prm)
   {
+    const GeneralParameters defaults{};
     prm.enter_subsection("General");
-    prm.declare_entry(
-      "Random seed",
-      "1",
-      dealii::Patterns::Integer(0),
-      "The one seed behind every random choice: the MU territories and each MU's "
-      "firing-time variability draw from their own streams derived from it "
-      "(src/random/seed.h), so the same seed and inputs give the same outputs "
-      "whatever the number of threads or processes. SPEC.md sections 3 and 6.");
+    prm.declare_entry("Random seed",
+                      io::entry_text(defaults.random_seed),
+                      dealii::Patterns::Integer(0),
+                      "The one seed behind every random choice: the MU territories and each MU's "
+                      "firing-time variability draw from their own streams derived from it "
+                      "(src/random/seed.h), so the same seed and inputs give the same outputs "
+                      "whatever the number of threads or processes. SPEC.md sections 3 and 6.");
     prm.declare_entry(
       "Threads",
-      "0",
+      io::entry_text(defaults.n_threads),
       dealii::Patterns::Integer(0, 1024),
       "Number of threads for the fibre computations; 0 uses every core. Results do not "
       "depend on it.");

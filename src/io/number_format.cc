@@ -35,15 +35,48 @@ namespace musculus::io
     return std::string(buffer, end);
   }
 
-  std::string entry_text(const double value) { return format_shortest(value); }
-  std::string entry_text(const int value) { return std::to_string(value); }
-  std::string entry_text(const unsigned int value) { return std::to_string(value); }
-  std::string entry_text(const unsigned long value) { return std::to_string(value); }
-  std::string entry_text(const bool value) { return value ? "true" : "false"; }
-  std::string entry_text(const std::string &value) { return value; }
-  std::string entry_text(const char *value) { return value; }
-  std::string entry_text(const std::vector<double> &values) { return joined(values); }
-  std::string entry_text(const std::vector<unsigned int> &values) { return joined(values); }
-  std::string entry_text(const std::vector<int> &values) { return joined(values); }
-  std::string entry_text(const std::vector<std::string> &values) { return joined(values); }
+  std::string entry_text(const double value)
+  {
+    return format_shortest(value);
+  }
+  std::string entry_text(const int value)
+  {
+    return std::to_string(value);
+  }
+  std::string entry_text(const unsigned int value)
+  {
+    return std::to_string(value);
+  }
+  std::string entry_text(const unsigned long value)
+  {
+    return std::to_string(value);
+  }
+  std::string entry_text(const bool value)
+  {
+    return value ? "true" : "false";
+  }
+  std::string entry_text(const std::string &value)
+  {
+    return value;
+  }
+  std::string entry_text(const char *value)
+  {
+    return value;
+  }
+  std::string entry_text(const std::vector<double> &values)
+  {
+    return joined(values);
+  }
+  std::string entry_text(const std::vector<unsigned int> &values)
+  {
+    return joined(values);
+  }
+  std::string entry_text(const std::vector<int> &values)
+  {
+    return joined(values);
+  }
+  std::string entry_text(const std::vector<std::string> &values)
+  {
+    return joined(values);
+  }
 } // namespace musculus::io

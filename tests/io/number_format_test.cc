@@ -30,7 +30,8 @@ TEST(NumberFormat, ShortestRoundTrips)
       const std::string text = format_shortest(x);
       EXPECT_EQ(std::strtod(text.c_str(), nullptr), x) << text;
     }
-  EXPECT_EQ(std::strtod(format_shortest(std::numeric_limits<double>::denorm_min()).c_str(), nullptr),
+  EXPECT_EQ(std::strtod(format_shortest(std::numeric_limits<double>::denorm_min()).c_str(),
+                        nullptr),
             std::numeric_limits<double>::denorm_min());
 }
 
