@@ -1,6 +1,10 @@
 /**
  * musculus: multi-scale skeletal muscle simulation, from the motor neuron to the tendon force.
  * The program is a set of subcommands (src/app/, one file each); see `musculus --help`.
+ * Exit status, the same for every subcommand (README, "Exit status"): 0 success (also a run stopped
+ * by a signal with its checkpoint written), 1 an error while running (bad input, a solver failure,
+ * an internal error), 2 a usage error (unknown subcommand or option, a missing or malformed
+ * argument).
  */
 #include "app/commands.h"
 #include "io/input_error.h"
@@ -39,7 +43,8 @@ int main(int argc, char **argv)
     }
   catch (const CLI::ParseError &e)
     {
-      return program.exit(e);
+      // --help is a "parse error" of exit code 0; every real one is a usage error (exit status 2).
+      return program.exit(e) == 0 ? 0 : 2;
     }
   catch (const musculus::InputError &e)
     {
@@ -61,7 +66,7 @@ int main(int argc, char **argv)
   catch (const std::exception &e)
     {
       std::cerr << "musculus " << command << ": internal error: " << e.what() << std::endl;
-      return 2;
+      return 1;
     }
   return 0;
 }

@@ -12,6 +12,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <array>
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
@@ -38,13 +39,38 @@ namespace musculus::app
       bool quiet     = false;
     };
 
-    /// Set by SIGINT: the run stops after the current step with complete outputs and a checkpoint.
+    /// Set by SIGINT (Ctrl-C), SIGTERM or SIGUSR1 (what batch schedulers send before a time
+    /// limit): the run stops after the current step with complete outputs and a checkpoint.
     std::atomic<bool> stop_requested{false};
 
     extern "C" void on_interrupt(int)
     {
       stop_requested = true;
     }
+
+    /// The signals that stop a run cleanly; installs on_interrupt for them while it lives and
+    /// puts the previous handlers back, also when the run throws.
+    class StopSignals
+    {
+    public:
+      StopSignals()
+      {
+        stop_requested = false;
+        for (std::size_t k = 0; k < signals.size(); ++k)
+          previous[k] = std::signal(signals[k], on_interrupt);
+      }
+      ~StopSignals()
+      {
+        for (std::size_t k = 0; k < signals.size(); ++k)
+          std::signal(signals[k], previous[k]);
+      }
+      StopSignals(const StopSignals &)            = delete;
+      StopSignals &operator=(const StopSignals &) = delete;
+
+    private:
+      static constexpr std::array<int, 3> signals{{SIGINT, SIGTERM, SIGUSR1}};
+      std::array<void (*)(int), 3> previous{};
+    };
 
 
     coupling::SimulationParameters simulation_parameters(const AllParameters &all)
@@ -115,19 +141,11 @@ namespace musculus::app
           file.commit();
         }
 
-      stop_requested = false;
-      auto *previous = std::signal(SIGINT, on_interrupt);
       nlohmann::json summary;
-      try
-        {
-          summary = simulation.run();
-        }
-      catch (...)
-        {
-          std::signal(SIGINT, previous);
-          throw;
-        }
-      std::signal(SIGINT, previous);
+      {
+        const StopSignals stop_signals;
+        summary = simulation.run();
+      }
       if (!options.quiet)
         {
           std::cout << "  peak force " << summary["peak_force_N"] << " N (above rest "
