@@ -8,7 +8,7 @@ musculus_add_test(test_command_line
 # The one rule for relative paths, per subcommand run from another folder; bad input and its
 # messages; the fibre.vts active scalar.
 musculus_add_test(test_paths_and_bad_input
-  SOURCES relative_paths_test.cc bad_input_test.cc fibre_vts_test.cc
+  SOURCES relative_paths_test.cc bad_input_test.cc cellml_bad_input_test.cc fibre_vts_test.cc
   LIBS musculus::app
   LABELS unit quick
   PROGRAM)

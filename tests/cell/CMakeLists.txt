@@ -1,6 +1,6 @@
 # CellML reader and interpreter (helper "cellml").
 musculus_add_test(test_cellml
-  SOURCES cellml_reader_test.cc cellml_errors_test.cc cellml_hh_test.cc
+  SOURCES cellml_reader_test.cc cellml_errors_test.cc cellml_hh_test.cc cellml_import_test.cc
   LIBS musculus::cellml
   LABELS verification quick
   SIMD)

@@ -148,8 +148,8 @@ TEST(CellmlReader, VariableErrorsNameTheEquation)
       "defined twice"}});
 }
 
-// If this fails, a broken connection, undefined units or an import is not reported with the file,
-// element and line.
+// If this fails, a broken connection, undefined units or an import that cannot be found is not
+// reported with the file, element and line (the import errors: cellml_import_test.cc).
 TEST(CellmlReader, ConnectionAndUnitErrorsNameTheElement)
 {
   expect_clear_errors(
@@ -186,10 +186,66 @@ TEST(CellmlReader, ConnectionAndUnitErrorsNameTheElement)
       "<variable>",
       "units=\"furlong\"",
       "units 'furlong' are neither defined"},
-     {"import",
+     {"undefined units of a number",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci>\n<cn xmlns:cellml=\"http://www.cellml.org/cellml/1.0#\" "
+                 "cellml:units=\"furlong\">2</cn></apply>" +
+                 math_close + "</component>"),
+      "<cn>",
+      "cellml:units=\"furlong\"",
+      "units 'furlong' are neither defined"},
+     {"import that cannot be found",
       model_text(
         "\n<import xlink:href=\"other.cellml\" xmlns:xlink=\"http://www.w3.org/1999/xlink\"/>"),
       "<import>",
       "<import",
-      "imports are not supported"}});
+      "cannot open the imported file 'other.cellml'"}});
+}
+
+// If this fails, the bad input of issue 16 is not reported with the file, the line and the
+// variable: an expression that is no valid MathML (an unknown element, malformed XML), an unknown
+// unit, an algebraic loop x = y + 1, y = x * 2 (the message must list the variables of the loop).
+TEST(CellmlReader, BadInputNamesFileLineAndVariable)
+{
+  const std::string loop =
+    "<component name=\"loop\">\n"
+    "<variable name=\"x\" units=\"dimensionless\"/>\n"
+    "<variable name=\"y\" units=\"dimensionless\"/>\n" +
+    math_open +
+    "\n<apply><eq/><ci>x</ci><apply><plus/><ci>y</ci><cn>1</cn></apply></apply>"
+    "\n<apply><eq/><ci>y</ci><apply><times/><ci>x</ci><cn>2</cn></apply></apply>" +
+    math_close + "</component>";
+  expect_clear_errors(
+    {{"unknown MathML element",
+      model_text(component_head + math_open +
+                 "\n<apply><eq/><ci>y</ci>\n<apply><sinc/><ci>x</ci></apply></apply>" + math_close +
+                 "</component>"),
+      "<sinc>",
+      "<sinc/>",
+      "(in the equation of 'y' of component 'c')"},
+     {"unknown units",
+      model_text("<component name=\"c\">\n<variable name=\"x\" units=\"furlong\" "
+                 "initial_value=\"1\"/></component>"),
+      "<variable>",
+      "units=\"furlong\"",
+      "(variable 'x' of component 'c')"},
+     {"algebraic loop",
+      model_text(loop),
+      "<apply>",
+      "<apply><eq/><ci>x</ci>",
+      "cyclic algebraic equations: loop.x -> loop.y -> loop.x (an algebraic loop"}});
+
+  // Malformed XML inside <math>: the line where the parser found it, and what it found.
+  const std::string unclosed =
+    model_text(component_head + math_open +
+               "\n<apply><eq/><ci>y</ci>\n<apply><plus/><ci>x</ci><cn>1</cn></apply>\n" +
+               math_close + "</component>");
+  const std::string message = error_of(unclosed);
+  EXPECT_EQ(message.find("bad.cellml:" + std::to_string(line_of(unclosed, math_close)) +
+                         ": not a well-formed XML file"),
+            0u)
+    << message;
+  EXPECT_NE(message.find("apply line " + std::to_string(line_of(unclosed, "<apply><eq/>"))),
+            std::string::npos)
+    << message;
 }

@@ -102,6 +102,7 @@ namespace musculus::cell::cellml
     unsigned int index   = invalid_index; ///< position in states / parameters / algebraic
     double initial_value = 0.0;           ///< for states and parameters
     unsigned int line    = 0;             ///< line of its <variable> element
+    std::string file; ///< the file of that element: ModelDescription::filename or an imported one
   };
 
   /// x = rhs (algebraic) or d x / d time = rhs (rate); rhs is in the units of x (per unit of time).
@@ -110,6 +111,7 @@ namespace musculus::cell::cellml
     unsigned int variable = invalid_index; ///< index into ModelDescription::variables
     Expression rhs;
     unsigned int line = 0; ///< line of the <apply> holding the <eq/>
+    std::string file;      ///< the file of that line: ModelDescription::filename or an imported one
   };
 
   /**

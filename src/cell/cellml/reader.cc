@@ -2,9 +2,14 @@
 
 #include "cell/cellml/reader_impl.h"
 
+#include <libxml/globals.h>
 #include <libxml/parser.h>
+#include <libxml/xmlerror.h>
+#include <libxml/xmlversion.h>
 
 #include <algorithm>
+#include <cctype>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
@@ -13,13 +18,390 @@ namespace musculus::cell::cellml
 {
   namespace detail
   {
+    namespace
+    {
+      const std::string xlink_namespace = "http://www.w3.org/1999/xlink";
+
+      constexpr int parse_options =
+        XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_BIG_LINES;
+
+      struct ContextDeleter
+      {
+        void operator()(xmlParserCtxt *context) const { xmlFreeParserCtxt(context); }
+      };
+
+#if LIBXML_VERSION >= 21200
+      using XmlErrorPointer = const xmlError *;
+#else
+      using XmlErrorPointer = xmlError *;
+#endif
+
+      /// While alive, records the first XML error of this thread's parses.
+      struct FirstXmlError
+      {
+        bool seen = false;
+        int line  = 0;
+        std::string message;
+        xmlStructuredErrorFunc previous;
+        void *previous_data;
+
+        FirstXmlError()
+            : previous(xmlStructuredError)
+            , previous_data(xmlStructuredErrorContext)
+        {
+          xmlSetStructuredErrorFunc(this, &FirstXmlError::record);
+        }
+        ~FirstXmlError() { xmlSetStructuredErrorFunc(previous_data, previous); }
+        FirstXmlError(const FirstXmlError &)            = delete;
+        FirstXmlError &operator=(const FirstXmlError &) = delete;
+
+        static void record(void *data, XmlErrorPointer error)
+        {
+          auto *self = static_cast<FirstXmlError *>(data);
+          if (self->seen || error == nullptr || error->level < XML_ERR_ERROR)
+            return;
+          self->seen    = true;
+          self->line    = error->line;
+          self->message = error->message != nullptr ? trim(error->message) : "unknown error";
+        }
+      };
+
+      std::string percent_decoded(const std::string &text)
+      {
+        std::string result;
+        for (std::size_t i = 0; i < text.size(); ++i)
+          if (text[i] == '%' && i + 2 < text.size() && std::isxdigit(text[i + 1]) &&
+              std::isxdigit(text[i + 2]))
+            {
+              result += static_cast<char>(std::stoi(text.substr(i + 1, 2), nullptr, 16));
+              i += 2;
+            }
+          else
+            result += text[i];
+        return result;
+      }
+
+      /**
+       * The file an import's href names: a path relative to @p folder (the importing file's
+       * folder), an absolute path, or a file: URL. Returns "" and sets @p problem for what is no
+       * local file (http:, ...).
+       */
+      std::string
+      href_file(std::string href, const std::filesystem::path &folder, std::string &problem)
+      {
+        namespace fs = std::filesystem;
+        if (const auto hash = href.find('#'); hash != std::string::npos)
+          href = href.substr(0, hash);
+        if (href.rfind("file://", 0) == 0)
+          {
+            std::string rest = href.substr(7);
+            if (rest.rfind("localhost/", 0) == 0)
+              rest = rest.substr(9);
+            if (rest.empty() || rest[0] != '/')
+              {
+                problem = "a file:// URL names a file on this machine (file:///path)";
+                return "";
+              }
+            return fs::path(percent_decoded(rest)).lexically_normal().string();
+          }
+        if (href.rfind("file:", 0) == 0)
+          href = href.substr(5);
+        else if (const auto colon = href.find("://"); colon != std::string::npos)
+          {
+            problem = "only files on this machine can be imported (a path relative to the "
+                      "importing file, an absolute path or a file:// URL), not a " +
+                      href.substr(0, colon) + ": URL; download the file and import it by path";
+            return "";
+          }
+        const fs::path path(percent_decoded(href));
+        if (path.empty())
+          {
+            problem = "an empty href";
+            return "";
+          }
+        return (path.is_absolute() ? path : folder / path).lexically_normal().string();
+      }
+
+      std::string canonical_path(const std::string &filename)
+      {
+        std::error_code error;
+        const auto path = std::filesystem::weakly_canonical(filename, error);
+        return error ? filename : path.string();
+      }
+    } // namespace
+
+    Document &Reader::load(const std::string &filename,
+                           const std::string &path,
+                           const std::string *text,
+                           const xmlNode *import_node)
+    {
+      if (const auto it = document_of_path.find(path); it != document_of_path.end())
+        {
+          const auto on_chain = std::find(loading.begin(), loading.end(), it->second);
+          if (on_chain != loading.end())
+            {
+              std::string chain;
+              for (auto d = on_chain; d != loading.end(); ++d)
+                chain += (*d)->filename + " -> ";
+              fail(import_node,
+                   "import cycle: " + chain + filename +
+                     " (a file may not import itself, directly or indirectly)");
+            }
+          return *it->second;
+        }
+
+      const std::string imported_at = import_node == nullptr
+                                        ? std::string()
+                                        : " (imported at " + document_of(import_node).filename +
+                                            ":" + std::to_string(line_of(import_node)) + ")";
+      if (text == nullptr && !std::ifstream(filename))
+        {
+          if (import_node == nullptr)
+            throw InputError("cannot open the CellML file '" + filename + "'");
+          const std::string href =
+            trim(namespaced_attribute(import_node, "href", xlink_namespace).value_or(""));
+          const bool relative = !href.empty() && href[0] != '/' && href.rfind("file:", 0) != 0;
+          fail(import_node,
+               "cannot open the imported file '" + filename + "' (xlink:href '" + href + "'" +
+                 (relative ? ", relative to the folder of the importing file" : "") + ")");
+        }
+
+      std::unique_ptr<xmlParserCtxt, ContextDeleter> context(xmlNewParserCtxt());
+      if (!context)
+        throw InputError(filename + ": cannot create an XML parser");
+      auto document = std::make_unique<Document>();
+      {
+        // The parser's first error names the fault (an unclosed tag); its last one is often
+        // "premature end of data" at the end of the file.
+        const FirstXmlError first;
+        document->xml.reset(
+          text != nullptr
+            ? xmlCtxtReadMemory(context.get(),
+                                text->data(),
+                                static_cast<int>(text->size()),
+                                filename.c_str(),
+                                nullptr,
+                                parse_options)
+            : xmlCtxtReadFile(context.get(), filename.c_str(), nullptr, parse_options));
+        if (!document->xml)
+          {
+            const auto *last = xmlCtxtGetLastError(context.get());
+            int line         = last != nullptr ? last->line : 0;
+            std::string message =
+              last != nullptr && last->message != nullptr ? trim(last->message) : "unknown error";
+            if (first.seen)
+              {
+                line    = first.line;
+                message = first.message;
+              }
+            throw InputError(filename + ":" + std::to_string(line) +
+                             ": not a well-formed XML file: " + message + imported_at);
+          }
+      }
+      document->filename                = filename;
+      document->path                    = path;
+      Document &result                  = *document;
+      document_of_path[path]            = &result;
+      document_of_xml[result.xml.get()] = &result;
+      documents.push_back(std::move(document));
+
+      loading.push_back(&result);
+      scan(result);
+      loading.pop_back();
+      return result;
+    }
+
+    void Reader::scan(Document &document)
+    {
+      const xmlNode *root = xmlDocGetRootElement(document.xml.get());
+      if (root == nullptr)
+        throw InputError(document.filename + ": empty XML document; expected a CellML <model>");
+      document.cellml_namespace = namespace_of(root);
+      if (name_of(root) != "model" || (document.cellml_namespace != cellml_10_namespace &&
+                                       document.cellml_namespace != cellml_11_namespace))
+        fail(root,
+             "the root element is not a CellML 1.0 or 1.1 <model> (namespace '" +
+               document.cellml_namespace + "')");
+
+      std::vector<const xmlNode *> groups;
+      for (const xmlNode *child : element_children(root))
+        {
+          if (!is_cellml(child))
+            continue; // documentation, metadata
+          const std::string name = name_of(child);
+          if (name == "units")
+            {
+              const std::string units_name = required_attribute(child, "name");
+              Units builtin;
+              if (builtin_units(units_name, builtin))
+                fail(child,
+                     "units '" + units_name + "' are built into CellML and cannot be redefined");
+              if (document.imported_units.count(units_name) > 0 ||
+                  !document.units.emplace(units_name, child).second)
+                fail(child, "units '" + units_name + "' are defined twice");
+            }
+          else if (name == "component")
+            {
+              const std::string component_name = required_attribute(child, "name");
+              if (document.has_component(component_name))
+                fail(child, "component '" + component_name + "' is defined twice");
+              document.components[component_name] = child;
+              document.component_order.push_back(component_name);
+            }
+          else if (name == "connection")
+            document.connections.push_back(child);
+          else if (name == "import")
+            scan_import(document, child);
+          else if (name == "group")
+            groups.push_back(child);
+          else
+            fail(child, "unexpected element inside <model>");
+        }
+      for (const xmlNode *group : groups)
+        scan_group(document, group);
+    }
+
+    void Reader::scan_import(Document &document, const xmlNode *node)
+    {
+      const auto href = namespaced_attribute(node, "href", xlink_namespace);
+      if (!href || trim(*href).empty())
+        fail(node,
+             "missing attribute 'xlink:href' (the file to import, in the namespace "
+             "xmlns:xlink=\"" +
+               xlink_namespace + "\")");
+      std::string problem;
+      const std::string filename =
+        href_file(trim(*href), std::filesystem::path(document.filename).parent_path(), problem);
+      if (filename.empty())
+        fail(node, "xlink:href '" + *href + "': " + problem);
+      const Document &imported = load(filename, canonical_path(filename), nullptr, node);
+
+      for (const xmlNode *child : element_children(node))
+        {
+          if (!is_cellml(child))
+            continue;
+          const std::string kind = name_of(child);
+          if (kind == "units")
+            {
+              const std::string name = required_attribute(child, "name");
+              const std::string ref  = required_attribute(child, "units_ref");
+              Units builtin;
+              if (builtin_units(name, builtin))
+                fail(child, "units '" + name + "' are built into CellML and cannot be redefined");
+              if (imported.units.count(ref) == 0 && imported.imported_units.count(ref) == 0)
+                fail(child,
+                     "units_ref '" + ref + "': the imported file '" + imported.filename +
+                       "' defines no units '" + ref + "' at model level");
+              if (document.units.count(name) > 0 ||
+                  !document.imported_units.emplace(name, Document::Imported{&imported, ref, child})
+                     .second)
+                fail(child, "units '" + name + "' are defined twice");
+            }
+          else if (kind == "component")
+            {
+              const std::string name = required_attribute(child, "name");
+              const std::string ref  = required_attribute(child, "component_ref");
+              if (!imported.has_component(ref))
+                fail(child,
+                     "component_ref '" + ref + "': the imported file '" + imported.filename +
+                       "' has no component '" + ref + "'");
+              if (document.has_component(name))
+                fail(child, "component '" + name + "' is defined twice");
+              document.imported_components.emplace(name, Document::Imported{&imported, ref, child});
+              document.component_order.push_back(name);
+            }
+          else
+            fail(child, "unexpected element inside <import> (expected <units> and <component>)");
+        }
+    }
+
+    void Reader::scan_group(Document &document, const xmlNode *node)
+    {
+      // Only the encapsulation hierarchy matters: it decides what an import of a component
+      // brings along. Containment and other relationships carry no mathematics.
+      bool encapsulation = false;
+      for (const xmlNode *child : element_children(node))
+        if (is_cellml(child) && name_of(child) == "relationship_ref" &&
+            trim(attribute(child, "relationship").value_or("")) == "encapsulation")
+          encapsulation = true;
+      if (!encapsulation)
+        return;
+      for (const xmlNode *child : element_children(node))
+        if (is_cellml(child) && name_of(child) == "component_ref")
+          scan_component_ref(document, child, nullptr);
+    }
+
+    void Reader::scan_component_ref(Document &document,
+                                    const xmlNode *node,
+                                    const std::string *parent_name)
+    {
+      const std::string name = required_attribute(node, "component");
+      if (!document.has_component(name))
+        fail(node, "component '" + name + "' names no component of the model");
+      if (parent_name != nullptr)
+        document.children[*parent_name].emplace_back(name, node);
+      for (const xmlNode *child : element_children(node))
+        if (is_cellml(child) && name_of(child) == "component_ref")
+          scan_component_ref(document, child, &name);
+    }
+
+    void Reader::instantiate_model(const Document &document)
+    {
+      std::map<std::string, unsigned int> instance;
+      for (const std::string &name : document.component_order)
+        if (const auto it = document.components.find(name); it != document.components.end())
+          instance[name] = read_component(it->second, document, name);
+        else
+          {
+            const auto &imported = document.imported_components.at(name);
+            instance[name]       = instantiate_import(*imported.from, imported.ref, name);
+          }
+      for (const xmlNode *connection : document.connections)
+        read_connection(connection, document, instance, false);
+    }
+
+    unsigned int Reader::instantiate_import(const Document &document,
+                                            const std::string &name,
+                                            const std::string &model_name)
+    {
+      std::map<std::string, unsigned int> instance;
+      const unsigned int c = instantiate_component(document, name, model_name, nullptr, instance);
+      for (const xmlNode *connection : document.connections)
+        read_connection(connection, document, instance, true);
+      return c;
+    }
+
+    unsigned int Reader::instantiate_component(const Document &document,
+                                               const std::string &name,
+                                               const std::string &model_name,
+                                               const xmlNode *user,
+                                               std::map<std::string, unsigned int> &instance)
+    {
+      if (instance.count(name) > 0)
+        fail(user, "component '" + name + "' is encapsulated twice (or the hierarchy has a cycle)");
+      unsigned int c;
+      if (const auto it = document.components.find(name); it != document.components.end())
+        c = read_component(it->second, document, model_name);
+      else
+        {
+          const auto &imported = document.imported_components.at(name);
+          c                    = instantiate_import(*imported.from, imported.ref, model_name);
+        }
+      instance[name] = c;
+      if (const auto it = document.children.find(name); it != document.children.end())
+        for (const auto &[child, node] : it->second)
+          instantiate_component(document, child, model_name + "." + child, node, instance);
+      return c;
+    }
+
     Units Reader::resolve_units(const std::string &name,
                                 const int component,
+                                const Document &document,
                                 const xmlNode *user,
-                                std::set<std::string> &visiting)
+                                std::set<UnitsKey> &visiting)
     {
-      // Component units shadow model units, which shadow nothing: built-in names cannot be
-      // redefined.
+      // Component units shadow model units (defined or imported), which shadow nothing:
+      // built-in names cannot be redefined.
       const xmlNode *definition = nullptr;
       int scope                 = -1;
       if (component >= 0)
@@ -32,24 +414,38 @@ namespace musculus::cell::cellml
             }
         }
       if (definition == nullptr)
-        if (const auto it = model_units.find(name); it != model_units.end())
+        if (const auto it = document.units.find(name); it != document.units.end())
           definition = it->second;
+      if (definition == nullptr)
+        if (const auto it = document.imported_units.find(name); it != document.imported_units.end())
+          // Resolved in the imported file (CellML 1.1 section 9: a units reference in an
+          // imported element is resolved there); files cannot import each other in a cycle.
+          return resolve_units(it->second.ref, -1, *it->second.from, it->second.node, visiting);
 
       if (definition == nullptr)
         {
+          std::string used_by;
+          if (name_of(user) == "variable" && user->parent != nullptr)
+            used_by = " (variable '" + trim(attribute(user, "name").value_or("")) +
+                      "' of component '" + trim(attribute(user->parent, "name").value_or("")) +
+                      "')";
+          else if (name_of(user) == "unit" && user->parent != nullptr)
+            used_by = " (in units '" + trim(attribute(user->parent, "name").value_or("")) + "')";
           if (name == "celsius")
-            fail(user, "units 'celsius' need an offset, which this reader does not support");
+            fail(user,
+                 "units 'celsius' need an offset, which this reader does not support" + used_by);
           Units builtin;
           if (builtin_units(name, builtin))
             return builtin;
-          fail(user, "units '" + name + "' are neither defined in the file nor built into CellML");
+          fail(user,
+               "units '" + name + "' are neither defined in the file nor built into CellML" +
+                 used_by);
         }
 
-      const auto key = std::make_pair(scope, name);
+      const UnitsKey key{&document, scope, name};
       if (const auto it = units_cache.find(key); it != units_cache.end())
         return it->second;
-      const std::string visit_key = std::to_string(scope) + ":" + name;
-      if (!visiting.insert(visit_key).second)
+      if (!visiting.insert(key).second)
         fail(definition, "units '" + name + "' are defined in terms of themselves");
 
       Units result;
@@ -61,7 +457,7 @@ namespace musculus::cell::cellml
             if (!is_cellml(unit) || name_of(unit) != "unit")
               fail(unit, "expected <unit> inside <units name=\"" + name + "\">");
             const Units base =
-              resolve_units(required_attribute(unit, "units"), scope, unit, visiting);
+              resolve_units(required_attribute(unit, "units"), scope, document, unit, visiting);
             double prefix = 1.0, exponent = 1.0, multiplier = 1.0, offset = 0.0;
             if (const auto p = attribute(unit, "prefix"); p && !prefix_factor(trim(*p), prefix))
               fail(unit, "unknown prefix '" + *p + "'");
@@ -80,16 +476,20 @@ namespace musculus::cell::cellml
             term.factor *= multiplier;
             result = result * term;
           }
-      visiting.erase(visit_key);
+      visiting.erase(key);
       units_cache[key] = result;
       return result;
     }
 
-    void Reader::read_component(const xmlNode *node)
+    unsigned int Reader::read_component(const xmlNode *node,
+                                        const Document &document,
+                                        const std::string &model_name)
     {
       RawComponent component;
-      component.name = required_attribute(node, "name");
-      component.line = line_of(node);
+      required_attribute(node, "name");
+      component.name     = model_name;
+      component.node     = node;
+      component.document = &document;
       if (component_index.count(component.name) > 0)
         fail(node, "component '" + component.name + "' is defined twice");
       const unsigned int c            = static_cast<unsigned int>(components.size());
@@ -98,12 +498,12 @@ namespace musculus::cell::cellml
       std::vector<const xmlNode *> variable_nodes;
       for (const xmlNode *child : element_children(node))
         {
-          const std::string ns = namespace_of(child), name = name_of(child);
-          if (ns == mathml_namespace && name == "math")
+          const std::string name = name_of(child);
+          if (namespace_of(child) == mathml_namespace && name == "math")
             component.maths.push_back(child);
-          else if (ns == cellml_namespace && name == "variable")
+          else if (is_cellml(child) && name == "variable")
             variable_nodes.push_back(child);
-          else if (ns == cellml_namespace && name == "units")
+          else if (is_cellml(child) && name == "units")
             {
               const std::string units_name = required_attribute(child, "name");
               if (!component.units.emplace(units_name, child).second)
@@ -111,9 +511,9 @@ namespace musculus::cell::cellml
                      "units '" + units_name + "' are defined twice in component '" +
                        component.name + "'");
             }
-          else if (ns == cellml_namespace && name == "reaction")
+          else if (is_cellml(child) && name == "reaction")
             fail(child, "reactions are not supported; write the rate equations in MathML");
-          else if (ns == cellml_namespace)
+          else if (is_cellml(child))
             fail(child, "unexpected element inside <component name=\"" + component.name + "\">");
           // Elements of other namespaces (documentation, RDF metadata) carry no model content.
         }
@@ -125,7 +525,7 @@ namespace musculus::cell::cellml
           variable.name      = required_attribute(v, "name");
           variable.units     = required_attribute(v, "units");
           variable.component = c;
-          variable.line      = line_of(v);
+          variable.node      = v;
           for (const char *interface : {"public_interface", "private_interface"})
             if (const auto value = attribute(v, interface))
               {
@@ -156,11 +556,16 @@ namespace musculus::cell::cellml
             fail(v,
                  "variable '" + variable.name + "' is declared twice in component '" +
                    components[c].name + "'");
+          parent.push_back(static_cast<unsigned int>(variables.size()));
           variables.push_back(variable);
         }
+      return c;
     }
 
-    void Reader::read_connection(const xmlNode *node)
+    void Reader::read_connection(const xmlNode *node,
+                                 const Document &document,
+                                 const std::map<std::string, unsigned int> &instance,
+                                 const bool outside_skipped)
     {
       const xmlNode *map_components = nullptr;
       std::vector<const xmlNode *> map_variables;
@@ -183,8 +588,10 @@ namespace musculus::cell::cellml
       for (unsigned int i = 0; i < 2; ++i)
         {
           const std::string name = required_attribute(map_components, component_attribute[i]);
-          const auto it          = component_index.find(name);
-          if (it == component_index.end())
+          const auto it          = instance.find(name);
+          if (it == instance.end() && outside_skipped && document.has_component(name))
+            return; // to a component the import does not bring along
+          if (it == instance.end())
             fail(map_components,
                  std::string(component_attribute[i]) + " '" + name +
                    "' names no component of the model");
@@ -245,10 +652,9 @@ namespace musculus::cell::cellml
               std::string list;
               for (const unsigned int v : outputs)
                 list += (list.empty() ? "" : ", ") + where(v);
-              throw InputError(
-                filename + ":" + std::to_string(variables[outputs[1]].line) +
-                ": <variable>: connected variables with more than one source (none " +
-                "of interface \"in\"): " + list);
+              fail(variables[outputs[1]].node,
+                   "connected variables with more than one source (none of interface \"in\"): " +
+                     list);
             }
           if (outputs.empty())
             continue; // an input nobody provides: an error only if an equation uses it
@@ -275,7 +681,7 @@ namespace musculus::cell::cellml
     ModelDescription Reader::build(const std::string &model_name)
     {
       ModelDescription model;
-      model.filename                     = filename;
+      model.filename                     = documents.front()->filename;
       model.name                         = model_name;
       const std::vector<unsigned int> id = add_model_variables(model);
 
@@ -293,7 +699,10 @@ namespace musculus::cell::cellml
 
       for (const auto &equation : equations)
         if (equation.is_rate)
-          model.rate_equations.push_back({equation.variable, equation.rhs, equation.line});
+          model.rate_equations.push_back({equation.variable,
+                                          equation.rhs,
+                                          line_of(equation.node),
+                                          document_of(equation.node).filename});
 
       order_algebraic_equations(model);
       return model;
@@ -309,7 +718,8 @@ namespace musculus::cell::cellml
         variable.component     = components[variables[v].component].name;
         variable.units         = variables[v].units;
         variable.kind          = kind;
-        variable.line          = variables[v].line;
+        variable.line          = line_of(variables[v].node);
+        variable.file          = document_of(variables[v].node).filename;
         variable.initial_value = variables[v].initial_value.value_or(0.0);
         id[v]                  = static_cast<unsigned int>(model.variables.size());
         model.variables.push_back(variable);
@@ -317,9 +727,9 @@ namespace musculus::cell::cellml
       if (time_source)
         {
           if (variables[*time_source].initial_value || definition.count(*time_source) > 0)
-            throw InputError(filename + ":" + std::to_string(time_line) +
-                             ": <bvar>: the variable of integration " + where(*time_source) +
-                             " has an initial_value or an equation");
+            fail(time_node,
+                 "the variable of integration " + where(*time_source) +
+                   " has an initial_value or an equation");
           add(*time_source, VariableKind::time);
           model.time = id[*time_source];
         }
@@ -341,10 +751,11 @@ namespace musculus::cell::cellml
         if (!equation.is_rate)
           add(equation.variable, VariableKind::algebraic);
 
-      for (const auto &[s, line] : first_use)
+      for (const auto &[s, ci] : first_use)
         if (id[s] == invalid_index)
-          throw InputError(filename + ":" + std::to_string(line) + ": <ci>: undefined variable " +
-                           where(s) + ": it has neither an initial_value nor an equation");
+          fail(ci,
+               "undefined variable " + where(s) + ": it has neither an initial_value nor an " +
+                 "equation");
       return id;
     }
 
@@ -380,8 +791,11 @@ namespace musculus::cell::cellml
             for (auto it = start; it != path.end(); ++it)
               cycle += model.qualified_name(*it) + " -> ";
             cycle += model.qualified_name(v);
-            throw InputError(filename + ":" + std::to_string(algebraic_equation[v]->line) +
-                             ": <apply>: cyclic algebraic equations: " + cycle);
+            fail(algebraic_equation[v]->node,
+                 "cyclic algebraic equations: " + cycle +
+                   " (an algebraic loop: each variable must follow from the states, parameters, "
+                   "time and variables computed before it; this reader solves no implicit "
+                   "equations)");
           }
         mark[v] = Mark::active;
         path.push_back(v);
@@ -390,124 +804,34 @@ namespace musculus::cell::cellml
         mark[v]                  = Mark::done;
         model.variables[v].index = static_cast<unsigned int>(model.algebraic.size());
         model.algebraic.push_back(v);
-        model.algebraic_equations.push_back(
-          {v, algebraic_equation[v]->rhs, algebraic_equation[v]->line});
+        model.algebraic_equations.push_back({v,
+                                             algebraic_equation[v]->rhs,
+                                             line_of(algebraic_equation[v]->node),
+                                             document_of(algebraic_equation[v]->node).filename});
       };
       for (const auto &equation : equations)
         if (!equation.is_rate)
           visit(equation.variable);
     }
 
-    ModelDescription Reader::read(const xmlDoc *document)
+    ModelDescription Reader::read(const std::string &filename, const std::string *text)
     {
-      const xmlNode *root = xmlDocGetRootElement(document);
-      if (root == nullptr)
-        throw InputError(filename + ": empty XML document; expected a CellML <model>");
-      cellml_namespace = namespace_of(root);
-      if (name_of(root) != "model" ||
-          (cellml_namespace != cellml_10_namespace && cellml_namespace != cellml_11_namespace))
-        fail(root,
-             "the root element is not a CellML 1.0 or 1.1 <model> (namespace '" + cellml_namespace +
-               "')");
-
-      std::vector<const xmlNode *> component_nodes, connection_nodes;
-      for (const xmlNode *child : element_children(root))
-        {
-          if (!is_cellml(child))
-            continue; // documentation, metadata
-          const std::string name = name_of(child);
-          if (name == "units")
-            {
-              const std::string units_name = required_attribute(child, "name");
-              Units builtin;
-              if (builtin_units(units_name, builtin))
-                fail(child,
-                     "units '" + units_name + "' are built into CellML and cannot be redefined");
-              if (!model_units.emplace(units_name, child).second)
-                fail(child, "units '" + units_name + "' are defined twice");
-            }
-          else if (name == "component")
-            component_nodes.push_back(child);
-          else if (name == "connection")
-            connection_nodes.push_back(child);
-          else if (name == "import")
-            fail(child, "imports are not supported: flatten the model into one file");
-          else if (name != "group")
-            fail(child, "unexpected element inside <model>");
-        }
-
-      for (const xmlNode *node : component_nodes)
-        read_component(node);
-      parent.resize(variables.size());
-      for (unsigned int v = 0; v < variables.size(); ++v)
-        parent[v] = v;
-      for (const xmlNode *node : connection_nodes)
-        read_connection(node);
+      const Document &document = load(filename, canonical_path(filename), text, nullptr);
+      instantiate_model(document);
       resolve_connections();
       for (unsigned int c = 0; c < components.size(); ++c)
         read_math(components[c], c);
-      return build(trim(attribute(root, "name").value_or("")));
+      return build(trim(attribute(xmlDocGetRootElement(document.xml.get()), "name").value_or("")));
     }
   } // namespace detail
 
-  namespace
-  {
-    using namespace detail;
-
-    struct DocumentDeleter
-    {
-      void operator()(xmlDoc *document) const { xmlFreeDoc(document); }
-    };
-    struct ContextDeleter
-    {
-      void operator()(xmlParserCtxt *context) const { xmlFreeParserCtxt(context); }
-    };
-
-    ModelDescription read_document(const std::function<xmlDoc *(xmlParserCtxt *)> &parse,
-                                   const std::string &filename)
-    {
-      std::unique_ptr<xmlParserCtxt, ContextDeleter> context(xmlNewParserCtxt());
-      if (!context)
-        throw InputError(filename + ": cannot create an XML parser");
-      std::unique_ptr<xmlDoc, DocumentDeleter> document(parse(context.get()));
-      if (!document)
-        {
-          const auto *error   = xmlCtxtGetLastError(context.get());
-          std::string message = error != nullptr && error->message != nullptr
-                                  ? trim(error->message)
-                                  : std::string("unknown error");
-          throw InputError(filename + ":" + std::to_string(error != nullptr ? error->line : 0) +
-                           ": not a well-formed XML file: " + message);
-        }
-      return Reader(filename).read(document.get());
-    }
-
-    constexpr int parse_options =
-      XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_BIG_LINES;
-  } // namespace
-
   ModelDescription read_cellml(const std::string &filename)
   {
-    if (!std::ifstream(filename))
-      throw InputError("cannot open the CellML file '" + filename + "'");
-    return read_document(
-      [&](xmlParserCtxt *context) {
-        return xmlCtxtReadFile(context, filename.c_str(), nullptr, parse_options);
-      },
-      filename);
+    return detail::Reader().read(filename, nullptr);
   }
 
   ModelDescription read_cellml_string(const std::string &text, const std::string &filename)
   {
-    return read_document(
-      [&](xmlParserCtxt *context) {
-        return xmlCtxtReadMemory(context,
-                                 text.data(),
-                                 static_cast<int>(text.size()),
-                                 filename.c_str(),
-                                 nullptr,
-                                 parse_options);
-      },
-      filename);
+    return detail::Reader().read(filename, &text);
   }
 } // namespace musculus::cell::cellml

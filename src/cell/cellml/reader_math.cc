@@ -4,8 +4,12 @@
 
 namespace musculus::cell::cellml::detail
 {
-  Expression Reader::parse_number_node(const xmlNode *node) const
+  Expression Reader::parse_number_node(const unsigned int c, const xmlNode *node)
   {
+    // cellml:units: resolved so that units that do not exist are an error (the value is taken as
+    // written: CellML converts units across connections, not inside equations).
+    if (const auto units = namespaced_attribute(node, "units", document_of(node).cellml_namespace))
+      units_of(trim(*units), c, node);
     const std::string type = trim(attribute(node, "type").value_or("real"));
     if (const auto base = attribute(node, "base"); base && trim(*base) != "10")
       fail(node, "numbers in base " + *base + " are not supported");
@@ -57,7 +61,7 @@ namespace musculus::cell::cellml::detail
     const std::string name  = name_of(node);
     const unsigned int line = line_of(node);
     if (name == "cn")
-      return parse_number_node(node);
+      return parse_number_node(c, node);
     if (name == "ci")
       {
         const unsigned int v = local_variable(c, node);
@@ -66,7 +70,7 @@ namespace musculus::cell::cellml::detail
           fail(node,
                "undefined variable: " + where(v) + " is an input (interface \"in\") that no " +
                  "connection provides");
-        first_use.emplace(s, line);
+        first_use.emplace(s, node);
         Expression reference = Expression::variable_node(s, line);
         if (factor[v] == 1.0)
           return reference;
@@ -230,7 +234,7 @@ namespace musculus::cell::cellml::detail
                  "expected an equation <apply><eq/> left right </apply> at the top of <math>");
           const xmlNode *lhs = parts[1];
           RawEquation equation;
-          equation.line          = line_of(apply);
+          equation.node          = apply;
           double time_factor     = 1.0;
           const xmlNode *defined = nullptr;
           if (name_of(lhs) == "ci")
@@ -252,7 +256,7 @@ namespace musculus::cell::cellml::detail
                   double degree    = 0.0;
                   const auto inner = element_children(bvar[i]);
                   if (name_of(bvar[i]) != "degree" || inner.size() != 1 ||
-                      name_of(inner[0]) != "cn" || parse_number_node(inner[0]).value != 1.0)
+                      name_of(inner[0]) != "cn" || parse_number_node(c, inner[0]).value != 1.0)
                     fail(bvar[i], "only first derivatives are supported");
                   (void)degree;
                 }
@@ -264,7 +268,7 @@ namespace musculus::cell::cellml::detail
                      "a second variable of integration (" + where(source[t]) + "); the first is " +
                        where(*time_source));
               time_source = source[t];
-              time_line   = line_of(bvar[0]);
+              time_node   = diff[1];
               // d x / d t_source = d x / d t_local * (d t_local / d t_source) = rhs * factor.
               time_factor      = factor[t];
               equation.is_rate = true;
@@ -287,15 +291,17 @@ namespace musculus::cell::cellml::detail
           if (const auto it = definition.find(v); it != definition.end())
             fail(defined,
                  "variable " + where(v) + " is defined twice: here and at line " +
-                   std::to_string(equations[it->second].line));
+                   std::to_string(line_of(equations[it->second].node)));
           equation.variable = v;
+          defining          = v;
           equation.rhs      = parse_expression(c, parts[2]);
+          defining.reset();
           if (time_factor != 1.0)
             {
               Expression product;
               product.op   = Operator::times;
-              product.line = equation.line;
-              product.arguments.push_back(Expression::constant_node(time_factor, equation.line));
+              product.line = line_of(apply);
+              product.arguments.push_back(Expression::constant_node(time_factor, product.line));
               product.arguments.push_back(std::move(equation.rhs));
               equation.rhs = std::move(product);
             }
