@@ -91,3 +91,57 @@ TEST(BadInput, CellmlModelsNameFileLineAndVariable)
     }
   fs::remove_all(folder);
 }
+
+// If this fails, `musculus cell --model` does not read a model built from imports, or resolves the
+// href against the working directory instead of the folder of the file that holds the <import>
+// (here a second folder: lib/ beside the model, the program run from elsewhere).
+TEST(BadInput, CellmlImportsAreRelativeToTheImportingFile)
+{
+  const fs::path folder = temporary_path("cellml-imports-app");
+  fs::create_directories(folder / "models/lib");
+  const std::string head = R"(<?xml version="1.0"?>
+<model xmlns="http://www.cellml.org/cellml/1.1#" xmlns:cellml="http://www.cellml.org/cellml/1.1#"
+       xmlns:xlink="http://www.w3.org/1999/xlink" name=")";
+  std::ofstream(folder / "models/lib/gate.cellml") << head << R"(gate">
+<units name="ms"><unit units="second" prefix="milli"/></units>
+<component name="gate">
+  <variable name="time" units="ms" public_interface="in"/>
+  <variable name="y" units="dimensionless" initial_value="0.2" public_interface="out"/>
+  <math xmlns="http://www.w3.org/1998/Math/MathML">
+    <apply><eq/><apply><diff/><bvar><ci>time</ci></bvar><ci>y</ci></apply>
+      <apply><times/><cn cellml:units="per_ms">0.5</cn><apply><minus/><cn cellml:units="dimensionless">1</cn><ci>y</ci></apply></apply></apply>
+  </math>
+  <units name="per_ms"><unit units="ms" exponent="-1"/></units>
+</component>
+</model>
+)";
+  std::ofstream(folder / "models/cell.cellml") << head << R"(cell">
+<import xlink:href="lib/gate.cellml"><component name="g" component_ref="gate"/><units name="ms" units_ref="ms"/></import>
+<component name="membrane">
+  <variable name="time" units="ms" public_interface="out"/>
+  <variable name="V" units="dimensionless" initial_value="-80"/>
+  <variable name="C_m" units="dimensionless" initial_value="1"/>
+  <variable name="y" units="dimensionless" public_interface="in"/>
+  <math xmlns="http://www.w3.org/1998/Math/MathML">
+    <apply><eq/><apply><diff/><bvar><ci>time</ci></bvar><ci>V</ci></apply>
+      <apply><times/><cn cellml:units="dimensionless">-0.01</cn><ci>y</ci><apply><plus/><ci>V</ci><cn cellml:units="dimensionless">80</cn></apply></apply></apply>
+  </math>
+</component>
+<connection><map_components component_1="membrane" component_2="g"/>
+  <map_variables variable_1="time" variable_2="time"/><map_variables variable_1="y" variable_2="y"/></connection>
+</model>
+)";
+  fs::create_directories(folder / "elsewhere");
+  std::string out;
+  EXPECT_EQ(run_command("cd " + (folder / "elsewhere").string() + " && " + program() +
+                          " cell --model ../models/cell.cellml --stimulus none --duration 1 "
+                          "--output out.csv",
+                        &out),
+            0)
+    << out;
+  std::ifstream csv(folder / "elsewhere/out.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,y,V"); // the imported gate's state first: the <import> comes first
+  fs::remove_all(folder);
+}
