@@ -543,6 +543,37 @@ TEST(CellmlImport, ClearErrorsForImportsThatCannotBeResolved)
                  "https://models.physiomeproject.org/x.cellml\"/>\n</model>\n");
   expect_error("url.cellml", "url.cellml", import_head, {"https://", "only files on this machine"});
 
+  // An algebraic loop through an import (x there, y here): its variables by their names in the
+  // model, at the equation in the imported file.
+  folder.write("x.cellml", cellml_11 + R"(x">
+<component name="half">
+  <variable name="x" units="dimensionless" public_interface="out"/>
+  <variable name="y" units="dimensionless" public_interface="in"/>
+  <math xmlns="http://www.w3.org/1998/Math/MathML">
+    <apply><eq/><ci>x</ci><apply><plus/><ci>y</ci><cn cellml:units="dimensionless">1</cn></apply></apply>
+  </math>
+</component>
+</model>
+)");
+  folder.write("loop.cellml",
+               cellml_11 + "loop\">\n" + import_head +
+                 R"(x.cellml"><component name="left" component_ref="half"/></import>
+<component name="right">
+  <variable name="x" units="dimensionless" public_interface="in"/>
+  <variable name="y" units="dimensionless" public_interface="out"/>
+  <math xmlns="http://www.w3.org/1998/Math/MathML">
+    <apply><eq/><ci>y</ci><apply><times/><ci>x</ci><cn cellml:units="dimensionless">2</cn></apply></apply>
+  </math>
+</component>
+<connection><map_components component_1="left" component_2="right"/>
+  <map_variables variable_1="x" variable_2="x"/><map_variables variable_1="y" variable_2="y"/></connection>
+</model>
+)");
+  expect_error("loop.cellml",
+               "x.cellml",
+               "<apply><eq/><ci>x</ci>",
+               {"<apply>", "cyclic algebraic equations: left.x -> right.y -> left.x"});
+
   // A fault inside the imported file: its own name and line, though the model is another file.
   std::string bad_gates = gates_file;
   bad_gates.replace(bad_gates.find("<exp/>"), 6, "<sinc/>");
