@@ -1,12 +1,14 @@
 /**
  * `musculus cell`: a single-cell run of a cell model (doc/model.md section 4), written as CSV
- * `t,<state names>` at every output interval.
+ * `t,<state names>` at every output interval; with `--protocol trains`, under repeated tetanic
+ * trains (cell/tetanic_trains.h), with a summary per train.
  */
 #include "app/commands.h"
 #include "cell/cell_model.h"
 #include "cell/cell_model_factory.h"
 #include "cell/cellml/cellml_cell_model.h"
 #include "cell/integrators.h"
+#include "cell/tetanic_trains.h"
 #include "io/csv.h"
 #include "io/input_error.h"
 
@@ -34,7 +36,29 @@ namespace musculus::app
       bool steady_state         = false;
       double relative_tolerance = 1e-8;
       double absolute_tolerance = 1e-10;
+      /// "own" (the model's own stimulus, --stimulus) or "trains" (the TrainProtocol below).
+      std::string protocol = "own";
+      cell::TrainProtocol trains;
+      double train_sample = 0.05;
+      std::string train_summary;
+      /// Which options the command line gave (the checks of --protocol need it).
+      bool duration_given = false, stimulus_given = false;
+      std::vector<std::string> train_options_given;
     };
+
+    /// The summary file of --protocol trains: --train-summary, or OUTPUT with ".csv" replaced by
+    /// ".trains.csv".
+    std::string train_summary_file(const CellOptions &options)
+    {
+      if (!options.train_summary.empty())
+        return options.train_summary;
+      const std::string &output = options.output;
+      const std::string suffix  = ".csv";
+      if (output.size() > suffix.size() &&
+          output.compare(output.size() - suffix.size(), suffix.size(), suffix) == 0)
+        return output.substr(0, output.size() - suffix.size()) + ".trains.csv";
+      return output + ".trains.csv";
+    }
 
     cell::OwnStimulus parse_stimulus(const std::string &name)
     {
@@ -71,8 +95,26 @@ namespace musculus::app
       model.set_parameter(name, value);
     }
 
-    void run_cell(const CellOptions &options)
+    void run_cell(CellOptions options)
     {
+      if (options.protocol != "own" && options.protocol != "trains")
+        throw InputError("--protocol: unknown protocol '" + options.protocol +
+                         "' (valid: own, trains)");
+      const bool trains = options.protocol == "trains";
+      if (!trains && !options.train_options_given.empty())
+        throw InputError(options.train_options_given.front() +
+                         " belongs to --protocol trains (the protocol is 'own', the model's own "
+                         "stimulus)");
+      if (trains)
+        {
+          if (options.stimulus_given)
+            throw InputError("--stimulus and --protocol trains exclude each other (the trains "
+                             "replace the model's own stimulus)");
+          options.stimulus = "none";
+          options.trains.check();
+          if (!options.duration_given)
+            options.duration = options.trains.end_time();
+        }
       if (!(options.duration >= 0.0) || !std::isfinite(options.duration))
         throw InputError("--duration must be a non-negative number of ms (got " +
                          std::to_string(options.duration) + ")");
@@ -124,6 +166,29 @@ namespace musculus::app
         csv.write_row(row);
       };
 
+      if (trains)
+        {
+          const auto start = std::chrono::steady_clock::now();
+          const cell::TrainRun run =
+            cell::run_trains(*model,
+                             *integrator,
+                             options.trains,
+                             options.duration,
+                             options.train_sample,
+                             y,
+                             options.interval,
+                             [&](const double t, const std::vector<double> &) { write(t); });
+          const std::chrono::duration<double> wall = std::chrono::steady_clock::now() - start;
+          const std::string summary                = train_summary_file(options);
+          cell::write_train_summary(run, summary);
+          std::cout << model->name() << ", " << integrator->name() << ": "
+                    << options.trains.n_trains << " trains, A_2 peak " << run.trains.front().A2_peak
+                    << " -> " << run.trains.back().A2_peak
+                    << " uM, fatigue index (last peak / first) " << run.fatigue_index() << " ("
+                    << wall.count() << " s wall); per train: " << summary << std::endl;
+          return;
+        }
+
       // Output times k * interval, computed from k to avoid drift; the last row is at the duration.
       const long n_intervals =
         static_cast<long>(std::ceil(options.duration / options.interval - 1e-9));
@@ -151,7 +216,11 @@ namespace musculus::app
       model_help += " " + name;
     model_help += ", or a CellML file FILE.cellml";
     command->add_option("--model", options->model, model_help)->capture_default_str();
-    command->add_option("--duration", options->duration, "Simulated time (ms)")
+    command
+      ->add_option("--duration",
+                   options->duration,
+                   "Simulated time (ms); with --protocol trains, default: the protocol's end "
+                   "(--train-start + --trains x --train-period)")
       ->capture_default_str();
     command->add_option("--output-interval", options->interval, "Time between output rows (ms)")
       ->capture_default_str();
@@ -160,7 +229,7 @@ namespace musculus::app
         "--stimulus",
         options->stimulus,
         "The model's own stimulus: single (Shorten: one 150 uA/cm^2, 0.5 ms pulse at t = 0), "
-        "periodic (the published protocol), none")
+        "periodic (the published protocol), none; not with --protocol trains")
       ->capture_default_str();
     command->add_option("--output", options->output, "Output CSV file (t,<state names>)")
       ->required();
@@ -191,6 +260,53 @@ namespace musculus::app
       ->capture_default_str();
     command->add_option("--atol", options->absolute_tolerance, "CVODE absolute tolerance")
       ->capture_default_str();
-    command->callback([options]() { run_cell(*options); });
+    command
+      ->add_option("--protocol",
+                   options->protocol,
+                   "own (the model's own stimulus, --stimulus) or trains (repeated tetanic "
+                   "trains of --pulse-amplitude for --pulse-width through i_app, the own stimulus "
+                   "off; Shorten et al. 2007's fatigue protocol; writes a summary per train, see "
+                   "--train-summary)")
+      ->capture_default_str();
+    // The options of --protocol trains, remembered by name so that using one without it fails.
+    std::vector<std::pair<std::string, CLI::Option *>> train_options;
+    const auto train_option = [&](const std::string &name, auto &value, const std::string &help) {
+      train_options.emplace_back(name,
+                                 command->add_option(name, value, help)->capture_default_str());
+    };
+    train_option("--train-frequency", options->trains.frequency_hz, "Pulse rate in a train (Hz)");
+    train_option("--train-length",
+                 options->trains.train_length,
+                 "Length of a train (ms): its pulses start in [t_k, t_k + length)");
+    train_option("--train-period",
+                 options->trains.train_period,
+                 "From one train's start to the next (ms), at least --train-length");
+    train_option("--trains", options->trains.n_trains, "Number of trains");
+    train_option("--train-start", options->trains.start, "Start of the first train (ms)");
+    train_option("--pulse-amplitude",
+                 options->trains.pulse_amplitude,
+                 "Current of a pulse (uA/cm^2; 150 as the Shorten models' own stimulus)");
+    train_option("--pulse-width",
+                 options->trains.pulse_duration,
+                 "Duration of a pulse (ms; 0.5 as the Shorten models' own stimulus)");
+    train_option("--train-sample",
+                 options->train_sample,
+                 "Step (ms) at which A_2 is sampled for the summary's peaks and means (besides "
+                 "every pulse edge)");
+    train_option("--train-summary",
+                 options->train_summary,
+                 "Summary CSV, one row per train (A_2 peak and mean, the fatigue index, K_t and "
+                 "Pi at each train's end); default: OUTPUT with .csv replaced by .trains.csv");
+    auto *duration_option = command->get_option("--duration");
+    auto *stimulus_option = command->get_option("--stimulus");
+    command->callback([options, train_options, duration_option, stimulus_option]() {
+      options->duration_given = duration_option->count() > 0;
+      options->stimulus_given = stimulus_option->count() > 0;
+      options->train_options_given.clear();
+      for (const auto &[name, option] : train_options)
+        if (option->count() > 0)
+          options->train_options_given.push_back(name);
+      run_cell(*options);
+    });
   }
 } // namespace musculus::app

@@ -7,6 +7,7 @@ add_library(musculus_cell STATIC
   rest_state.cc
   shorten_2007.cc
   shorten_2007_model.cc
+  tetanic_trains.cc
 )
 add_library(musculus::cell ALIAS musculus_cell)
 musculus_setup_target(musculus_cell SIMD)

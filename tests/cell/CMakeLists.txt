@@ -28,3 +28,17 @@ musculus_add_test(test_cell_command
   LIBS musculus::io
   LABELS unit quick
   PROGRAM)
+
+# Repeated tetanic trains on one cell (issue 18, helper "fatigue"): the protocol, its checks, a short
+# run's summary; and the check against Shorten et al. 2007 (force decline over repeated trains,
+# faster in the fast type, the fast scheme against CVODE over the whole protocol), long.
+musculus_add_test(test_cell_trains
+  SOURCES tetanic_trains_test.cc
+  LIBS musculus::cell
+  LABELS unit quick
+  SIMD)
+musculus_add_test(test_cell_fatigue_long
+  SOURCES fatigue_long_test.cc
+  LIBS musculus::cell
+  LABELS verification long
+  SIMD)

@@ -139,3 +139,57 @@ TEST(CellCommand, SteadyState)
   EXPECT_NE(failure.find("--steady-state"), std::string::npos) << failure;
   std::remove(file.c_str());
 }
+
+// If this fails, `--protocol trains` does not write the state CSV and the per-train summary next to
+// it (issue 18), or its options are not the documented ones.
+TEST(CellCommand, TrainsWriteASummary)
+{
+  const std::string file = temp_file("trains.csv");
+  std::string output;
+  ASSERT_EQ(run_command(program() +
+                          " cell --model shorten-fast --protocol trains --train-frequency 100 "
+                          "--train-length 20 --train-period 40 --trains 2 --output-interval 10 "
+                          "--integrator rush-larsen-heun --output " +
+                          file,
+                        &output),
+            0)
+    << output;
+  EXPECT_NE(output.find("fatigue index"), std::string::npos) << output;
+  const auto states = musculus::io::read_csv(file, {"t", "A_2"});
+  ASSERT_EQ(states.rows.size(), 9u); // 0 .. 80 ms: the protocol's end is the default duration
+  EXPECT_EQ(states.rows.back()[0], 80.0);
+  const std::string summary = temp_file("trains.trains.csv");
+  const auto table          = musculus::io::read_csv(
+    summary, {"train", "start_ms", "A2_peak_uM", "A2_mean_uM", "A2_peak_over_first", "K_t_end_mM"});
+  ASSERT_EQ(table.rows.size(), 2u);
+  EXPECT_EQ(table.rows[1][table.column("start_ms")], 40.0);
+  std::remove(file.c_str());
+  std::remove(summary.c_str());
+}
+
+// If this fails, a bad train protocol (issue 18's bad input: a train longer than its period, a
+// protocol longer than the run) or a train option without --protocol trains is accepted, or the
+// message does not name the options.
+TEST(CellCommand, TrainErrors)
+{
+  const std::string out = " --output " + temp_file("x.csv");
+  auto message = expect_failure("--protocol trains --train-length 600 --train-period 500" + out);
+  EXPECT_NE(message.find("--train-length 600 ms is longer than --train-period 500 ms"),
+            std::string::npos)
+    << message;
+  message = expect_failure("--protocol trains --trains 3 --train-period 100 --train-length 50 "
+                           "--duration 250" +
+                           out);
+  EXPECT_NE(message.find("--duration 250 ms ends before the protocol"), std::string::npos)
+    << message;
+  message = expect_failure("--train-length 300" + out);
+  EXPECT_NE(message.find("--train-length belongs to --protocol trains"), std::string::npos)
+    << message;
+  message = expect_failure("--protocol trains --stimulus periodic" + out);
+  EXPECT_NE(message.find("--stimulus and --protocol trains exclude each other"), std::string::npos)
+    << message;
+  message = expect_failure("--protocol bursts" + out);
+  EXPECT_NE(message.find("unknown protocol 'bursts'"), std::string::npos) << message;
+  message = expect_failure("--model hodgkin-huxley --protocol trains --trains 1" + out);
+  EXPECT_NE(message.find("no crossbridge state A_2"), std::string::npos) << message;
+}
