@@ -24,6 +24,35 @@ namespace musculus::recruitment
         throw InputError(what + ": end time " + io::format_number(end_time, 10) + " ms is before " +
                          io::format_number(last, 10) + " ms");
     }
+
+    /**
+     * The trapezoid of a contraction @p tau ms after its start: up from 0 to @p level over
+     * @p ramp, held, down to 0 over the last @p ramp of @p length; 0 outside [0, length).
+     */
+    double trapezoid(const double tau, const double level, const double ramp, const double length)
+    {
+      if (tau < 0.0 || tau >= length)
+        return 0.0;
+      if (ramp > 0.0 && tau < ramp)
+        return level * tau / ramp;
+      if (ramp > 0.0 && tau > length - ramp)
+        return std::clamp(level * (length - tau) / ramp, 0.0, 1.0);
+      return level;
+    }
+
+    /// "'Recruitment/End time' = T ms" and what it must reach, for protocols that end after it.
+    void check_protocol_end(const double protocol_end,
+                            const double end_time,
+                            const std::string &what,
+                            const std::string &protocol)
+    {
+      if (!std::isfinite(end_time) || end_time < protocol_end)
+        throw InputError(what + ": " + protocol + " ends at " +
+                         io::format_number(protocol_end, 10) +
+                         " ms, after 'Recruitment/End time' = " + io::format_number(end_time, 10) +
+                         " ms; expected End time >= " + io::format_number(protocol_end, 10) +
+                         " ms (or a shorter protocol)");
+    }
   } // namespace
 
   StepDrive::StepDrive(const std::vector<double> &times_,
@@ -79,6 +108,148 @@ namespace musculus::recruitment
   {
     return "constant drive: E = " + io::format_number(level, 10) + " until " +
            io::format_number(t_end, 10) + " ms";
+  }
+
+  SustainedDrive::SustainedDrive(const double level_,
+                                 const double start_,
+                                 const double duration_,
+                                 const double ramp_,
+                                 const double end_time_)
+      : level(level_)
+      , start(start_)
+      , duration(duration_)
+      , ramp(ramp_)
+      , t_end(end_time_)
+  {
+    const std::string what = "sustained drive ('Recruitment/Sustained ...')";
+    if (!(start >= 0.0) || !std::isfinite(start))
+      throw InputError(what + ": 'Sustained start' = " + io::format_number(start, 10) +
+                       " ms; expected a time >= 0");
+    if (!(duration > 0.0) || !std::isfinite(duration))
+      throw InputError(what + ": 'Sustained duration' = " + io::format_number(duration, 10) +
+                       " ms; expected a duration > 0");
+    if (!(ramp >= 0.0 && 2.0 * ramp <= duration))
+      throw InputError(what + ": 'Sustained ramp' = " + io::format_number(ramp, 10) +
+                       " ms with 'Sustained duration' = " + io::format_number(duration, 10) +
+                       " ms; expected 0 <= 2 ramp <= duration (up and down within it)");
+    check_level(level, what + ", 'Sustained level'");
+    check_protocol_end(start + duration, t_end, what, "the contraction");
+  }
+
+  double SustainedDrive::value(const double t) const
+  {
+    return trapezoid(t - start, level, ramp, duration);
+  }
+
+  std::vector<double> SustainedDrive::jump_times() const
+  {
+    if (ramp > 0.0)
+      return {};
+    return {start, start + duration};
+  }
+
+  std::string SustainedDrive::description() const
+  {
+    std::string text = "sustained drive: E = " + io::format_number(level, 10) + " from " +
+                       io::format_number(start, 10) + " to " +
+                       io::format_number(start + duration, 10) + " ms";
+    if (ramp > 0.0)
+      text += " (ramps of " + io::format_number(ramp, 10) + " ms)";
+    return text + ", until " + io::format_number(t_end, 10) + " ms";
+  }
+
+  IntermittentDrive::IntermittentDrive(const double level_,
+                                       const double on_time_,
+                                       const double off_time_,
+                                       const double ramp_,
+                                       const double start_,
+                                       const unsigned int n_cycles_,
+                                       const double end_time_)
+      : level(level_)
+      , on_time(on_time_)
+      , off_time(off_time_)
+      , ramp(ramp_)
+      , start(start_)
+      , n_cycles(n_cycles_)
+      , t_end(end_time_)
+  {
+    const std::string what = "intermittent drive ('Recruitment/Intermittent ...')";
+    if (!std::isfinite(on_time) || !std::isfinite(off_time) || !(on_time + off_time > 0.0))
+      throw InputError(what + ": 'Intermittent on time' + 'Intermittent off time' = " +
+                       io::format_number(on_time, 10) + " + " + io::format_number(off_time, 10) +
+                       " ms; expected a cycle of positive length (on time > 0, off time >= 0)");
+    if (!(on_time > 0.0))
+      throw InputError(what + ": 'Intermittent on time' = " + io::format_number(on_time, 10) +
+                       " ms; expected an on time > 0 (a duty cycle without contraction)");
+    if (!(off_time >= 0.0))
+      throw InputError(what + ": 'Intermittent off time' = " + io::format_number(off_time, 10) +
+                       " ms; expected an off time >= 0");
+    if (!(start >= 0.0) || !std::isfinite(start))
+      throw InputError(what + ": 'Intermittent start' = " + io::format_number(start, 10) +
+                       " ms; expected a time >= 0");
+    if (n_cycles < 1)
+      throw InputError(what + ": 'Intermittent cycles' = 0; expected at least 1 cycle");
+    if (!(ramp >= 0.0 && 2.0 * ramp <= on_time))
+      throw InputError(what + ": 'Intermittent ramp' = " + io::format_number(ramp, 10) +
+                       " ms with 'Intermittent on time' = " + io::format_number(on_time, 10) +
+                       " ms; expected 0 <= 2 ramp <= on time (up and down within it)");
+    check_level(level, what + ", 'Intermittent level'");
+    check_protocol_end(protocol_end(),
+                       t_end,
+                       what,
+                       std::to_string(n_cycles) + " cycles of " + io::format_number(on_time, 10) +
+                         " ms on, " + io::format_number(off_time, 10) + " ms off from " +
+                         io::format_number(start, 10) + " ms: the last contraction");
+  }
+
+  double IntermittentDrive::protocol_end() const
+  {
+    return start + n_cycles * (on_time + off_time) - off_time;
+  }
+
+  double IntermittentDrive::value(const double t) const
+  {
+    if (t < start || t >= protocol_end())
+      return 0.0;
+    const double cycle = on_time + off_time;
+    // The cycle holding t; the floor may land one off at a boundary, so look at both neighbours.
+    const double c = std::floor((t - start) / cycle);
+    for (const double k : {c, c - 1.0})
+      if (k >= 0.0 && k < n_cycles)
+        {
+          const double tau = t - (start + k * cycle);
+          if (tau >= 0.0 && tau < on_time)
+            return trapezoid(tau, level, ramp, on_time);
+        }
+    return 0.0;
+  }
+
+  std::vector<double> IntermittentDrive::jump_times() const
+  {
+    if (ramp > 0.0)
+      return {};
+    std::vector<double> times;
+    for (unsigned int c = 0; c < n_cycles; ++c)
+      {
+        const double on = start + c * (on_time + off_time);
+        // Without off time the contractions join: no jump between them.
+        if (times.empty() || off_time > 0.0)
+          times.push_back(on);
+        if (off_time > 0.0 || c + 1 == n_cycles)
+          times.push_back(on + on_time);
+      }
+    return times;
+  }
+
+  std::string IntermittentDrive::description() const
+  {
+    std::string text = "intermittent drive: E = " + io::format_number(level, 10) + " for " +
+                       io::format_number(on_time, 10) + " ms on, " +
+                       io::format_number(off_time, 10) + " ms off, " + std::to_string(n_cycles) +
+                       " cycles from " + io::format_number(start, 10) + " ms";
+    if (ramp > 0.0)
+      text += " (ramps of " + io::format_number(ramp, 10) + " ms)";
+    return text + ", until " + io::format_number(t_end, 10) + " ms";
   }
 
   RampDrive::RampDrive(const double t_start_,

@@ -12,7 +12,8 @@ namespace musculus::recruitment
    * anywhere in \f$[0, \infty)\f$ and in any order, so the same drive always gives the same
    * firings.
    *
-   * Drives are either piecewise constant (step, constant), for which the model finds firing times
+   * Drives are either piecewise constant (step, constant; sustained and intermittent without
+   * ramps), for which the model finds firing times
    * exactly piece by piece, or continuous (ramp, sinusoid, table), for which it searches on a fine
    * grid.
    */
@@ -81,6 +82,64 @@ namespace musculus::recruitment
 
   private:
     double level;
+    double t_end;
+  };
+
+  /**
+   * A sustained contraction (a submaximal hold): E = 0 before @p start, then for @p duration ms a
+   * trapezoid that rises linearly over @p ramp ms to @p level, holds it and falls linearly back to
+   * 0 over the last @p ramp ms; E = 0 after. With ramp 0, E jumps to the level at the start and
+   * back to 0 at start + duration (piecewise constant, solved exactly). Throws InputError unless
+   * start >= 0, duration > 0, 0 <= 2 ramp <= duration, level in [0, 1] and the hold ends by
+   * @p end_time ('Recruitment/End time').
+   */
+  class SustainedDrive : public Drive
+  {
+  public:
+    SustainedDrive(double level, double start, double duration, double ramp, double end_time);
+
+    double value(const double t) const override;
+    bool piecewise_constant() const override { return ramp == 0.0; }
+    std::vector<double> jump_times() const override;
+    double end_time() const override { return t_end; }
+    std::string description() const override;
+
+  private:
+    double level, start, duration, ramp, t_end;
+  };
+
+  /**
+   * Intermittent contractions, a duty cycle: @p n_cycles cycles from @p start, each @p on_time ms
+   * on and @p off_time ms off. Cycle c starts at \f$s_c = t_0 + c\,(t_{on} + t_{off})\f$; during
+   * its on time E is the trapezoid of SustainedDrive (up over @p ramp ms to @p level, down over the
+   * last @p ramp ms), 0 during the off time, before the start and after the last contraction. With
+   * ramp 0 it is piecewise constant (solved exactly). Throws InputError unless on_time > 0,
+   * off_time >= 0 (on + off = 0 named as such), start >= 0, n_cycles >= 1, 0 <= 2 ramp <= on_time,
+   * level in [0, 1] and the last contraction ends by @p end_time.
+   */
+  class IntermittentDrive : public Drive
+  {
+  public:
+    IntermittentDrive(double level,
+                      double on_time,
+                      double off_time,
+                      double ramp,
+                      double start,
+                      unsigned int n_cycles,
+                      double end_time);
+
+    double value(const double t) const override;
+    bool piecewise_constant() const override { return ramp == 0.0; }
+    std::vector<double> jump_times() const override;
+    double end_time() const override { return t_end; }
+    std::string description() const override;
+
+    /// End of the last contraction (ms): start + n (on + off) - off.
+    double protocol_end() const;
+
+  private:
+    double level, on_time, off_time, ramp, start;
+    unsigned int n_cycles;
     double t_end;
   };
 

@@ -25,16 +25,18 @@ namespace musculus::recruitment
       prm.declare_entry(
         "Drive",
         io::entry_text(defaults.drive),
-        Patterns::Selection("step|ramp|constant|sinusoid|table"),
+        Patterns::Selection("step|ramp|constant|sinusoid|table|sustained|intermittent"),
         "The excitatory drive E(t) in [0, 1]: 'step' (staircase, the published default), "
-        "'ramp' (up, hold, down), 'constant', 'sinusoid', or 'table' (Drive file). "
-        "doc/model.md section 6.");
+        "'ramp' (up, hold, down), 'constant', 'sinusoid', 'table' (Drive file), 'sustained' "
+        "(a hold of Sustained level) or 'intermittent' (a duty cycle of Intermittent on time "
+        "and off time). doc/model.md section 6.");
       prm.declare_entry(
         "End time",
         io::entry_text(defaults.end_time),
         Patterns::Double(0),
-        "End of the drive and of `musculus firings` (ms) for step, ramp, constant and "
-        "sinusoid; a table ends at its last time. doc/model.md section 6.");
+        "End of the drive and of `musculus firings` (ms) for step, ramp, constant, sinusoid, "
+        "sustained and intermittent (whose protocols must end by it); a table ends at its last "
+        "time. doc/model.md section 6.");
       prm.declare_entry(
         "Step times",
         io::entry_text(defaults.step_times),
@@ -93,6 +95,59 @@ namespace musculus::recruitment
         "Table drive: CSV file with header 'time_ms,E', times strictly increasing, E in [0, "
         "1], linearly interpolated (constant before the first and after the last row). "
         "doc/model.md section 6.");
+      prm.declare_entry("Sustained level",
+                        io::entry_text(defaults.sustained_level),
+                        Patterns::Double(0, 1),
+                        "Sustained drive: E in [0, 1] of the hold. doc/model.md section 6.");
+      prm.declare_entry("Sustained start",
+                        io::entry_text(defaults.sustained_start),
+                        Patterns::Double(0),
+                        "Sustained drive: time (ms) at which the contraction starts (E = 0 "
+                        "before). doc/model.md section 6.");
+      prm.declare_entry(
+        "Sustained duration",
+        io::entry_text(defaults.sustained_duration),
+        Patterns::Double(0),
+        "Sustained drive: length (ms, > 0) of the contraction, ramps included; it must end by "
+        "End time. doc/model.md section 6.");
+      prm.declare_entry("Sustained ramp",
+                        io::entry_text(defaults.sustained_ramp),
+                        Patterns::Double(0),
+                        "Sustained drive: time (ms) of the linear rise at the start and of the "
+                        "fall at the end, 2 ramp <= duration; 0: E jumps (solved exactly). "
+                        "doc/model.md section 6.");
+      prm.declare_entry("Intermittent level",
+                        io::entry_text(defaults.intermittent_level),
+                        Patterns::Double(0, 1),
+                        "Intermittent drive: E in [0, 1] during the on times. doc/model.md "
+                        "section 6.");
+      prm.declare_entry("Intermittent on time",
+                        io::entry_text(defaults.intermittent_on_time),
+                        Patterns::Double(0),
+                        "Intermittent drive: length (ms, > 0) of each contraction, ramps "
+                        "included (5 s on, 5 s off: human intermittent protocols). doc/model.md "
+                        "section 6.");
+      prm.declare_entry("Intermittent off time",
+                        io::entry_text(defaults.intermittent_off_time),
+                        Patterns::Double(0),
+                        "Intermittent drive: rest (ms, >= 0) after each contraction (E = 0). "
+                        "doc/model.md section 6.");
+      prm.declare_entry("Intermittent ramp",
+                        io::entry_text(defaults.intermittent_ramp),
+                        Patterns::Double(0),
+                        "Intermittent drive: time (ms) of the linear rise and fall of each "
+                        "contraction, 2 ramp <= on time; 0: E jumps (solved exactly). "
+                        "doc/model.md section 6.");
+      prm.declare_entry("Intermittent start",
+                        io::entry_text(defaults.intermittent_start),
+                        Patterns::Double(0),
+                        "Intermittent drive: time (ms) of the first contraction's start. "
+                        "doc/model.md section 6.");
+      prm.declare_entry("Intermittent cycles",
+                        io::entry_text(defaults.intermittent_cycles),
+                        Patterns::Integer(1),
+                        "Intermittent drive: number of contractions; the last must end by End "
+                        "time (start + cycles (on + off) - off). doc/model.md section 6.");
     }
 
     /// The entries of Fuglevand's recruitment and rate coding (Table 3) and their files.
@@ -186,6 +241,16 @@ namespace musculus::recruitment
     sinusoid_amplitude       = prm.get_double("Sinusoid amplitude");
     sinusoid_frequency       = prm.get_double("Sinusoid frequency");
     drive_file               = prm.get("Drive file");
+    sustained_level          = prm.get_double("Sustained level");
+    sustained_start          = prm.get_double("Sustained start");
+    sustained_duration       = prm.get_double("Sustained duration");
+    sustained_ramp           = prm.get_double("Sustained ramp");
+    intermittent_level       = prm.get_double("Intermittent level");
+    intermittent_on_time     = prm.get_double("Intermittent on time");
+    intermittent_off_time    = prm.get_double("Intermittent off time");
+    intermittent_ramp        = prm.get_double("Intermittent ramp");
+    intermittent_start       = prm.get_double("Intermittent start");
+    intermittent_cycles      = prm.get_integer("Intermittent cycles");
     min_rate                 = prm.get_double("Minimum rate");
     peak_rate                = prm.get_double("Maximum rate");
     peak_rate_difference     = prm.get_double("Peak rate difference");
@@ -220,8 +285,20 @@ namespace musculus::recruitment
             "file 'time_ms,E'), which is empty");
         return std::make_shared<TableDrive>(drive_file);
       }
+    if (drive == "sustained")
+      return std::make_shared<SustainedDrive>(
+        sustained_level, sustained_start, sustained_duration, sustained_ramp, end_time);
+    if (drive == "intermittent")
+      return std::make_shared<IntermittentDrive>(intermittent_level,
+                                                 intermittent_on_time,
+                                                 intermittent_off_time,
+                                                 intermittent_ramp,
+                                                 intermittent_start,
+                                                 intermittent_cycles,
+                                                 end_time);
     throw InputError("parameter 'Recruitment/Drive' = '" + drive +
-                     "'; expected step, ramp, constant, sinusoid or table");
+                     "'; expected step, ramp, constant, sinusoid, table, sustained or "
+                     "intermittent");
   }
 
   FuglevandSettings RecruitmentParameters::settings(const unsigned int n_motor_units) const

@@ -21,7 +21,8 @@ namespace musculus::recruitment
    */
   struct RecruitmentParameters
   {
-    /// Which drive E(t): "step", "ramp", "constant", "sinusoid" or "table".
+    /// Which drive E(t): "step", "ramp", "constant", "sinusoid", "table", "sustained" or
+    /// "intermittent".
     std::string drive = "step";
     /// End of the drive (ms) for the analytic drives; a table ends at its last time.
     double end_time = 500.0;
@@ -37,6 +38,12 @@ namespace musculus::recruitment
     double sinusoid_mean = 0.5, sinusoid_amplitude = 0.5, sinusoid_frequency = 2;
     /// Table drive: CSV file with columns time_ms, E.
     std::string drive_file;
+    /// Sustained drive (a hold): level, start, duration including the ramps, ramp (ms).
+    double sustained_level = 0.3, sustained_start = 0, sustained_duration = 500, sustained_ramp = 0;
+    /// Intermittent drive (a duty cycle): level, on and off times, ramp, start (ms), cycles.
+    double intermittent_level = 0.3, intermittent_on_time = 5000, intermittent_off_time = 5000,
+           intermittent_ramp = 0, intermittent_start = 0;
+    unsigned int intermittent_cycles = 6;
 
     /// Table 3 constants (see FuglevandSettings).
     double min_rate = 8, peak_rate = 40, peak_rate_difference = 0, coefficient_of_variation = 0.2,

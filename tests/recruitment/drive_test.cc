@@ -2,10 +2,12 @@
 #include "approx.h"
 #include "io/input_error.h"
 #include "recruitment/drive.h"
+#include "recruitment/fuglevand.h"
 #include "recruitment/parameters.h"
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -139,4 +141,165 @@ TEST(Drive, StepErrors)
   EXPECT_NE(input_error([] { StepDrive({100}, {0.5}, 50); }).find("end time"), std::string::npos);
   EXPECT_NE(input_error([] { RampDrive(0, 300, 200, 500, 1, 500); }), "");
   EXPECT_NE(input_error([] { ConstantDrive(-0.1, 500); }), "");
+}
+
+// If this fails, the sustained drive (a hold with optional ramps) does not rise, hold and fall as
+// documented, or is not piecewise constant without ramps.
+TEST(Drive, SustainedHold)
+{
+  const SustainedDrive hold(0.4, 1000, 10000, 0, 12000);
+  EXPECT_EQ(hold.value(999.999), 0.0);
+  EXPECT_EQ(hold.value(1000), 0.4);
+  EXPECT_EQ(hold.value(10999.9), 0.4);
+  EXPECT_EQ(hold.value(11000), 0.0);
+  ASSERT_TRUE(hold.piecewise_constant());
+  EXPECT_EQ(hold.jump_times(), (std::vector<double>{1000, 11000}));
+  EXPECT_EQ(hold.end_time(), 12000.0);
+
+  const SustainedDrive ramped(0.4, 0, 1000, 200, 1000);
+  EXPECT_FALSE(ramped.piecewise_constant());
+  EXPECT_TRUE(approx(ramped.value(100), 0.2, 1e-14));
+  EXPECT_EQ(ramped.value(500), 0.4);
+  EXPECT_TRUE(approx(ramped.value(900), 0.2, 1e-14));
+  EXPECT_EQ(ramped.value(1000), 0.0);
+}
+
+// If this fails, the intermittent drive's duty cycle (5 s on, 5 s off) is not where the
+// documentation puts it, its ramps are wrong, or it is not piecewise constant without ramps.
+TEST(Drive, IntermittentDutyCycle)
+{
+  const IntermittentDrive cycles(0.3, 5000, 5000, 0, 100, 3, 30000);
+  EXPECT_EQ(cycles.value(99), 0.0);
+  EXPECT_EQ(cycles.value(100), 0.3);
+  EXPECT_EQ(cycles.value(5099.99), 0.3);
+  EXPECT_EQ(cycles.value(5100), 0.0);
+  EXPECT_EQ(cycles.value(10100), 0.3);
+  EXPECT_EQ(cycles.value(20100), 0.3);
+  EXPECT_EQ(cycles.value(25100), 0.0); // the end of the last contraction
+  EXPECT_EQ(cycles.value(30100), 0.0); // no fourth cycle
+  EXPECT_EQ(cycles.protocol_end(), 25100.0);
+  ASSERT_TRUE(cycles.piecewise_constant());
+  EXPECT_EQ(cycles.jump_times(), (std::vector<double>{100, 5100, 10100, 15100, 20100, 25100}));
+  // Every jump time is a jump, and E is constant between them.
+  const auto jumps = cycles.jump_times();
+  for (std::size_t k = 0; k + 1 < jumps.size(); ++k)
+    EXPECT_EQ(cycles.value(jumps[k]), cycles.value(0.5 * (jumps[k] + jumps[k + 1])));
+
+  // Without off time the contractions join into one hold.
+  const IntermittentDrive joined(0.5, 100, 0, 0, 0, 4, 400);
+  EXPECT_EQ(joined.jump_times(), (std::vector<double>{0, 400}));
+  EXPECT_EQ(joined.value(250), 0.5);
+
+  const IntermittentDrive ramped(0.6, 1000, 500, 250, 0, 2, 2500);
+  EXPECT_FALSE(ramped.piecewise_constant());
+  EXPECT_TRUE(approx(ramped.value(125), 0.3, 1e-14));
+  EXPECT_EQ(ramped.value(500), 0.6);
+  EXPECT_TRUE(approx(ramped.value(875), 0.3, 1e-14));
+  EXPECT_EQ(ramped.value(1200), 0.0);
+  EXPECT_TRUE(approx(ramped.value(1625), 0.3, 1e-14));
+}
+
+// If this fails, a bad duty cycle or hold is accepted, or its message does not name the entries
+// and the range expected (issue 18's bad input: on + off = 0, a protocol longer than the end
+// time).
+TEST(Drive, SustainedAndIntermittentErrors)
+{
+  auto message = input_error([] { IntermittentDrive(0.3, 0, 0, 0, 0, 3, 1000); });
+  EXPECT_NE(message.find("'Intermittent on time' + 'Intermittent off time' = 0 + 0 ms"),
+            std::string::npos)
+    << message;
+  EXPECT_NE(message.find("positive"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(0.3, 0, 100, 0, 0, 3, 1000); });
+  EXPECT_NE(message.find("'Intermittent on time' = 0 ms"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(0.3, 100, -50, 0, 0, 3, 1000); });
+  EXPECT_NE(message.find("'Intermittent off time' = -50 ms"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(0.3, 100, 50, 0, -1, 3, 1000); });
+  EXPECT_NE(message.find("'Intermittent start' = -1 ms"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(0.3, 100, 50, 60, 0, 3, 1000); });
+  EXPECT_NE(message.find("2 ramp <= on time"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(1.3, 100, 50, 0, 0, 3, 1000); });
+  EXPECT_NE(message.find("outside [0, 1]"), std::string::npos) << message;
+  message = input_error([] { IntermittentDrive(0.3, 100, 50, 0, 0, 0, 1000); });
+  EXPECT_NE(message.find("'Intermittent cycles' = 0"), std::string::npos) << message;
+  // 6 cycles of 5 s on, 5 s off: the last contraction ends at 55 s, after a 500 ms run.
+  message = input_error([] { IntermittentDrive(0.3, 5000, 5000, 0, 0, 6, 500); });
+  EXPECT_NE(message.find("ends at 55000 ms, after 'Recruitment/End time' = 500 ms"),
+            std::string::npos)
+    << message;
+  EXPECT_NE(message.find("expected End time >= 55000 ms"), std::string::npos) << message;
+
+  message = input_error([] { SustainedDrive(0.3, 0, 0, 0, 1000); });
+  EXPECT_NE(message.find("'Sustained duration' = 0 ms"), std::string::npos) << message;
+  message = input_error([] { SustainedDrive(0.3, -5, 100, 0, 1000); });
+  EXPECT_NE(message.find("'Sustained start' = -5 ms"), std::string::npos) << message;
+  message = input_error([] { SustainedDrive(0.3, 0, 100, 60, 1000); });
+  EXPECT_NE(message.find("2 ramp <= duration"), std::string::npos) << message;
+  message = input_error([] { SustainedDrive(0.3, 500, 20000, 0, 10000); });
+  EXPECT_NE(message.find("ends at 20500 ms, after 'Recruitment/End time' = 10000 ms"),
+            std::string::npos)
+    << message;
+}
+
+namespace
+{
+  /// The drive of a parameter file's Recruitment subsection @p entries.
+  std::shared_ptr<const Drive> drive_from(const std::string &entries)
+  {
+    dealii::ParameterHandler prm;
+    RecruitmentParameters::declare_parameters(prm);
+    prm.parse_input_from_string("subsection Recruitment\n" + entries + "end\n");
+    RecruitmentParameters p;
+    p.parse_parameters(prm);
+    return p.make_drive();
+  }
+} // namespace
+
+// If this fails, the parameter-file entries of the sustained and intermittent drives do not reach
+// the drives, or a protocol longer than the end time is accepted from a file.
+TEST(Drive, SustainedAndIntermittentFromParameters)
+{
+  const auto hold = drive_from("set Drive = sustained\nset End time = 20000\n"
+                               "set Sustained level = 0.2\nset Sustained start = 1000\n"
+                               "set Sustained duration = 15000\nset Sustained ramp = 500\n");
+  EXPECT_EQ(hold->value(500), 0.0);
+  EXPECT_TRUE(approx(hold->value(1250), 0.1, 1e-14));
+  EXPECT_EQ(hold->value(8000), 0.2);
+  EXPECT_EQ(hold->value(16000), 0.0);
+  EXPECT_EQ(hold->end_time(), 20000.0);
+
+  const auto cycles = drive_from("set Drive = intermittent\nset End time = 60000\n"
+                                 "set Intermittent level = 0.4\nset Intermittent on time = 5000\n"
+                                 "set Intermittent off time = 5000\nset Intermittent cycles = 6\n");
+  EXPECT_TRUE(cycles->piecewise_constant());
+  EXPECT_EQ(cycles->value(52000), 0.4);
+  EXPECT_EQ(cycles->value(57000), 0.0);
+  EXPECT_EQ(cycles->jump_times().size(), 12u);
+
+  const auto message =
+    input_error([] { drive_from("set Drive = intermittent\nset End time = 500\n"); });
+  EXPECT_NE(message.find("Recruitment/End time"), std::string::npos) << message;
+}
+
+// If this fails, motor units fire outside the on times of an intermittent drive (or not in all
+// of them): the drive's jumps do not reach the recruitment model.
+TEST(Drive, IntermittentFiringsOnlyDuringContractions)
+{
+  FuglevandSettings settings;
+  settings.coefficient_of_variation = 0.0;
+  const auto drive = std::make_shared<IntermittentDrive>(0.5, 400, 600, 0, 100, 3, 3000);
+  FuglevandModel model(settings, 20, 1, drive);
+  const auto firings = model.advance_to(3000);
+  std::vector<unsigned int> per_cycle(3, 0);
+  for (const auto &unit : firings)
+    for (const double t : unit)
+      {
+        const double tau = std::fmod(t - 100, 1000);
+        EXPECT_GE(t, 100.0);
+        EXPECT_LT(tau, 400.0) << "a firing at " << t << " ms, in an off time";
+        const auto cycle = static_cast<unsigned int>((t - 100) / 1000);
+        ASSERT_LT(cycle, 3u) << t;
+        ++per_cycle[cycle];
+      }
+  for (const unsigned int n : per_cycle)
+    EXPECT_GT(n, 50u);
 }

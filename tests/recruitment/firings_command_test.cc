@@ -151,3 +151,48 @@ TEST(FiringsCommand, BadInputsFailClearly)
   EXPECT_NE(run_command(program() + " firings --no-plot", &out), 0);
   EXPECT_NE(out.find("output-dir"), std::string::npos) << out;
 }
+
+// If these fail, a bad duty cycle or a protocol longer than the end time is accepted by the
+// command line (issue 18's bad input), or the message does not name the entries and exit 1; or
+// a good intermittent drive does not run.
+TEST(FiringsCommand, SustainedAndIntermittentDrives)
+{
+  const auto dir = fresh_dir("firings_protocols");
+  const auto cmd = program() + " firings --no-plot --output-dir " + dir + " ";
+  std::string out;
+
+  EXPECT_EQ(run_command(cmd + "-p 'Recruitment/Drive=intermittent' -p 'Recruitment/Intermittent "
+                              "on time=0' -p 'Recruitment/Intermittent off time=0'",
+                        &out),
+            1);
+  EXPECT_NE(out.find("'Intermittent on time' + 'Intermittent off time' = 0 + 0 ms"),
+            std::string::npos)
+    << out;
+
+  EXPECT_EQ(run_command(cmd + "-p 'Recruitment/Drive=intermittent'", &out), 1);
+  EXPECT_NE(out.find("after 'Recruitment/End time' = 500 ms; expected End time >= 55000 ms"),
+            std::string::npos)
+    << out;
+
+  EXPECT_EQ(run_command(cmd + "-p 'Recruitment/Drive=sustained' -p 'Recruitment/Sustained "
+                              "duration=2000'",
+                        &out),
+            1);
+  EXPECT_NE(out.find("'Recruitment/End time' = 500 ms"), std::string::npos) << out;
+
+  EXPECT_EQ(run_command(cmd + "-p 'Recruitment/Drive=intermittent' -p 'Recruitment/End "
+                              "time=1000' -p 'Recruitment/Intermittent on time=200' -p "
+                              "'Recruitment/Intermittent off time=300' -p "
+                              "'Recruitment/Intermittent cycles=2' -p "
+                              "'Recruitment/Intermittent level=0.8'",
+                        &out),
+            0)
+    << out;
+  const auto firings = musculus::io::read_csv(dir + "/firings.csv", {"time_ms", "mu"});
+  ASSERT_GT(firings.rows.size(), 100u);
+  for (const auto &row : firings.rows)
+    {
+      const double t = row[0];
+      EXPECT_TRUE(t < 200.0 || (t >= 500.0 && t < 700.0)) << "a firing at " << t << " ms";
+    }
+}

@@ -34,6 +34,16 @@ TEST(RecruitmentParameters, EmptyFileGivesTheDefaultConstructedStruct)
   EXPECT_EQ(parsed.sinusoid_amplitude, defaults.sinusoid_amplitude);
   EXPECT_EQ(parsed.sinusoid_frequency, defaults.sinusoid_frequency);
   EXPECT_EQ(parsed.drive_file, defaults.drive_file);
+  EXPECT_EQ(parsed.sustained_level, defaults.sustained_level);
+  EXPECT_EQ(parsed.sustained_start, defaults.sustained_start);
+  EXPECT_EQ(parsed.sustained_duration, defaults.sustained_duration);
+  EXPECT_EQ(parsed.sustained_ramp, defaults.sustained_ramp);
+  EXPECT_EQ(parsed.intermittent_level, defaults.intermittent_level);
+  EXPECT_EQ(parsed.intermittent_on_time, defaults.intermittent_on_time);
+  EXPECT_EQ(parsed.intermittent_off_time, defaults.intermittent_off_time);
+  EXPECT_EQ(parsed.intermittent_ramp, defaults.intermittent_ramp);
+  EXPECT_EQ(parsed.intermittent_start, defaults.intermittent_start);
+  EXPECT_EQ(parsed.intermittent_cycles, defaults.intermittent_cycles);
   EXPECT_EQ(parsed.min_rate, defaults.min_rate);
   EXPECT_EQ(parsed.peak_rate, defaults.peak_rate);
   EXPECT_EQ(parsed.peak_rate_difference, defaults.peak_rate_difference);
