@@ -40,6 +40,12 @@ namespace musculus::recruitment
 
     /// One line saying what the drive is, for logs and plots.
     virtual std::string description() const = 0;
+
+    /**
+     * Where the drive's protocol is over (ms): the end of the last contraction of a sustained or
+     * intermittent drive (a run that stops before it cuts the protocol short); 0 for the others.
+     */
+    virtual double protocol_end() const { return 0.0; }
   };
 
   /**
@@ -103,6 +109,8 @@ namespace musculus::recruitment
     std::vector<double> jump_times() const override;
     double end_time() const override { return t_end; }
     std::string description() const override;
+    /// End of the contraction (ms): start + duration.
+    double protocol_end() const override { return start + duration; }
 
   private:
     double level, start, duration, ramp, t_end;
@@ -135,7 +143,7 @@ namespace musculus::recruitment
     std::string description() const override;
 
     /// End of the last contraction (ms): start + n (on + off) - off.
-    double protocol_end() const;
+    double protocol_end() const override;
 
   private:
     double level, on_time, off_time, ramp, start;

@@ -155,6 +155,8 @@ TEST(Drive, SustainedHold)
   ASSERT_TRUE(hold.piecewise_constant());
   EXPECT_EQ(hold.jump_times(), (std::vector<double>{1000, 11000}));
   EXPECT_EQ(hold.end_time(), 12000.0);
+  EXPECT_EQ(hold.protocol_end(), 11000.0);
+  EXPECT_EQ(StepDrive({100}, {0.5}, 500).protocol_end(), 0.0);
 
   const SustainedDrive ramped(0.4, 0, 1000, 200, 1000);
   EXPECT_FALSE(ramped.piecewise_constant());
