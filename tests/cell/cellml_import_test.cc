@@ -413,6 +413,57 @@ TEST(CellmlImport, ThreeLevelsAndAbsolutePaths)
     }
 }
 
+// If this fails, one <import> does not bring along the connections among the components it lists
+// (CellML 1.1 section 9.5.2), or two <import> elements of one file do not make two independent
+// copies (the connection between copies is not made), or a component imported twice by one
+// <import> is not refused.
+TEST(CellmlImport, OneImportKeepsTheConnectionsAmongWhatItLists)
+{
+  ModelFolder folder("siblings");
+  folder.write("pair.cellml", cellml_11 + R"(pair">
+<component name="source"><variable name="x" units="dimensionless" initial_value="3" public_interface="out"/></component>
+<component name="sink">
+  <variable name="x" units="dimensionless" public_interface="in"/>
+  <variable name="y" units="dimensionless" public_interface="out"/>
+  <math xmlns="http://www.w3.org/1998/Math/MathML">
+    <apply><eq/><ci>y</ci><apply><times/><cn cellml:units="dimensionless">2</cn><ci>x</ci></apply></apply>
+  </math>
+</component>
+<connection><map_components component_1="source" component_2="sink"/><map_variables variable_1="x" variable_2="x"/></connection>
+</model>
+)");
+  const std::string import_head = "<import xlink:href=\"pair.cellml\">";
+  const ModelDescription one    = read_cellml(
+    folder.write("one.cellml",
+                 cellml_11 + "one\">\n" + import_head +
+                   "<component name=\"a\" component_ref=\"source\"/><component name=\"b\" "
+                      "component_ref=\"sink\"/></import>\n</model>\n"));
+  const std::vector<double> values = Interpreter(one).evaluate_variables(0.0, nullptr);
+  EXPECT_EQ(values[one.find("b.y")], 6.0);
+
+  const std::string two     = folder.write("two.cellml",
+                                       cellml_11 + "two\">\n" + import_head +
+                                         "<component name=\"a\" component_ref=\"source\"/>"
+                                             "</import>\n" +
+                                         import_head +
+                                         "<component name=\"b\" component_ref=\"sink\"/>"
+                                             "</import>\n</model>\n");
+  const std::string message = error_reading(two);
+  EXPECT_NE(message.find("'x' of component 'b'"), std::string::npos) << message;
+  EXPECT_NE(message.find("no connection provides"), std::string::npos) << message;
+
+  const std::string twice = folder.write("twice.cellml",
+                                         cellml_11 + "twice\">\n" + import_head +
+                                           "<component name=\"a\" component_ref=\"sink\"/>\n"
+                                           "<component name=\"b\" component_ref=\"sink\"/>"
+                                           "</import>\n</model>\n");
+  EXPECT_EQ(error_reading(twice).find(folder.at("twice.cellml", "<component name=\"b\"") +
+                                      ": <component>: component 'sink' of " +
+                                      folder.path("pair.cellml") + " is imported twice"),
+            0u)
+    << error_reading(twice);
+}
+
 // If this fails, the Hodgkin–Huxley file's components imported into another file (by absolute
 // path, with their encapsulated gates, the connections among the components re-made there) do not
 // give the file's own right-hand side.

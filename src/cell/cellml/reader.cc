@@ -275,6 +275,7 @@ namespace musculus::cell::cellml
       if (filename.empty())
         fail(node, "xlink:href '" + *href + "': " + problem);
       const Document &imported = load(filename, canonical_path(filename), nullptr, node);
+      document.imports[node]   = &imported;
 
       for (const xmlNode *child : element_children(node))
         {
@@ -347,51 +348,53 @@ namespace musculus::cell::cellml
 
     void Reader::instantiate_model(const Document &document)
     {
-      std::map<std::string, unsigned int> instance;
+      Instance instance;
       for (const std::string &name : document.component_order)
-        if (const auto it = document.components.find(name); it != document.components.end())
-          instance[name] = read_component(it->second, document, name);
-        else
-          {
-            const auto &imported = document.imported_components.at(name);
-            instance[name]       = instantiate_import(*imported.from, imported.ref, name);
-          }
-      for (const xmlNode *connection : document.connections)
-        read_connection(connection, document, instance, false);
-    }
-
-    unsigned int Reader::instantiate_import(const Document &document,
-                                            const std::string &name,
-                                            const std::string &model_name)
-    {
-      std::map<std::string, unsigned int> instance;
-      const unsigned int c = instantiate_component(document, name, model_name, nullptr, instance);
-      for (const xmlNode *connection : document.connections)
-        read_connection(connection, document, instance, true);
-      return c;
+        instantiate_component(document, name, name, nullptr, false, instance);
+      connect(document, instance, false);
     }
 
     unsigned int Reader::instantiate_component(const Document &document,
                                                const std::string &name,
                                                const std::string &model_name,
                                                const xmlNode *user,
-                                               std::map<std::string, unsigned int> &instance)
+                                               const bool descendants,
+                                               Instance &instance)
     {
-      if (instance.count(name) > 0)
-        fail(user, "component '" + name + "' is encapsulated twice (or the hierarchy has a cycle)");
+      if (instance.components.count(name) > 0)
+        fail(user,
+             name_of(user) == "component"
+               ? "component '" + name + "' of " + document.filename +
+                   " is imported twice by this <import> (listed twice, or encapsulated by another "
+                   "component it lists); a second <import> element makes a second copy"
+               : "component '" + name + "' is encapsulated twice (or the hierarchy has a cycle)");
       unsigned int c;
       if (const auto it = document.components.find(name); it != document.components.end())
         c = read_component(it->second, document, model_name);
       else
         {
           const auto &imported = document.imported_components.at(name);
-          c                    = instantiate_import(*imported.from, imported.ref, model_name);
+          auto &of_import      = instance.imports[imported.node->parent];
+          if (!of_import)
+            of_import = std::make_unique<Instance>();
+          c = instantiate_component(
+            *imported.from, imported.ref, model_name, imported.node, true, *of_import);
         }
-      instance[name] = c;
-      if (const auto it = document.children.find(name); it != document.children.end())
-        for (const auto &[child, node] : it->second)
-          instantiate_component(document, child, model_name + "." + child, node, instance);
+      instance.components[name] = c;
+      if (descendants)
+        if (const auto it = document.children.find(name); it != document.children.end())
+          for (const auto &[child, node] : it->second)
+            instantiate_component(document, child, model_name + "." + child, node, true, instance);
       return c;
+    }
+
+    void
+    Reader::connect(const Document &document, const Instance &instance, const bool outside_skipped)
+    {
+      for (const auto &[import, imported] : instance.imports)
+        connect(*document.imports.at(import), *imported, true);
+      for (const xmlNode *connection : document.connections)
+        read_connection(connection, document, instance.components, outside_skipped);
     }
 
     Units Reader::resolve_units(const std::string &name,

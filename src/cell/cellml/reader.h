@@ -21,9 +21,10 @@ namespace musculus::cell::cellml
    * CellML 1.1 imports: <import xlink:href="..."> with <component name=".." component_ref=".."/>
    * and <units name=".." units_ref=".."/>. The href is a path relative to the folder of the file
    * that holds the <import> (or absolute, or a file:// URL); imported files may import in turn.
-   * Each imported component is a new instance of the component with its encapsulated descendants
-   * (named name.child in the description) and the connections among them; it is connected in the
-   * importing file by its local name. Its units are resolved in the file it is written in.
+   * Each <import> element is a new instance of its file: the components it lists (under their
+   * local names, by which the importing file connects to them), their encapsulated descendants
+   * (named name.child in the description) and the connections among all of these. Units are
+   * resolved in the file that uses them.
    *
    * Throws InputError, naming the file that holds the element, the element and its line, for: an
    * unreadable file, malformed XML, a root that is not a CellML 1.0/1.1 model, an import that

@@ -119,7 +119,8 @@ namespace musculus::cell::cellml::detail
   /**
    * One CellML file as written: its XML, its model-level units, its components and import
    * components by name, its encapsulation hierarchy and its connections. Components are created
-   * from it (Reader::instantiate) once per import, each import being a new instance.
+   * from it (Reader::instantiate_component) once per <import> element that lists them, each
+   * <import> being a new instance of the file.
    */
   struct Document
   {
@@ -128,7 +129,7 @@ namespace musculus::cell::cellml::detail
     std::string cellml_namespace;
     std::unique_ptr<xmlDoc, XmlDocumentDeleter> xml;
 
-    /// A <units> or <component> of an <import>: @p ref in the file @p from.
+    /// A <units> or <component> of an <import> (its parent): @p ref in the file @p from.
     struct Imported
     {
       const Document *from;
@@ -143,6 +144,7 @@ namespace musculus::cell::cellml::detail
     /// Encapsulation: the children of a component, each with its <component_ref>.
     std::map<std::string, std::vector<std::pair<std::string, const xmlNode *>>> children;
     std::vector<const xmlNode *> connections;
+    std::map<const xmlNode *, const Document *> imports; ///< each <import> and the file it reads
 
     bool has_component(const std::string &name) const
     {
@@ -180,6 +182,18 @@ namespace musculus::cell::cellml::detail
     unsigned int variable; ///< raw index of the defined variable (a source)
     Expression rhs;
     const xmlNode *node; ///< the <apply> holding the <eq/>
+  };
+
+  /**
+   * The components made from one instance of a file: the model's own file, or the file of one
+   * <import> element (CellML 1.1 section 9.5.2: the components it lists, their encapsulated
+   * descendants, and the connections among them).
+   */
+  struct Instance
+  {
+    std::map<std::string, unsigned int> components; ///< name in the file -> component index
+    /// Per <import> element of the file: the instance of the file it reads.
+    std::map<const xmlNode *, std::unique_ptr<Instance>> imports;
   };
 
   class Reader
@@ -269,19 +283,22 @@ namespace musculus::cell::cellml::detail
     void scan_group(Document &document, const xmlNode *node);
     void scan_component_ref(Document &document, const xmlNode *node, const std::string *parent);
 
-    /// Creates every component of the model's own file and its connections.
+    /// Creates every component of the model's own file, then every connection.
     void instantiate_model(const Document &document);
-    /// Creates component @p name of @p document as @p model_name, with its encapsulated
-    /// descendants (named model_name.child) and the connections among them (CellML 1.1
-    /// section 9: connections to components outside that set are not imported).
-    unsigned int instantiate_import(const Document &document,
-                                    const std::string &name,
-                                    const std::string &model_name);
+    /**
+     * Creates component @p name of @p document as @p model_name in @p instance (an import
+     * component through the instance of its <import>), and, with @p descendants, its
+     * encapsulated descendants (named model_name.child). @p user is the element that asks for it.
+     */
     unsigned int instantiate_component(const Document &document,
                                        const std::string &name,
                                        const std::string &model_name,
                                        const xmlNode *user,
-                                       std::map<std::string, unsigned int> &instance);
+                                       bool descendants,
+                                       Instance &instance);
+    /// The connections of @p document among the components of @p instance, and those of the
+    /// imported files among theirs (connections to components outside an instance are left out).
+    void connect(const Document &document, const Instance &instance, bool outside_skipped);
 
     /// The scope of a units definition: a file's model level (-1) or a component of the model.
     using UnitsKey = std::tuple<const Document *, int, std::string>;
