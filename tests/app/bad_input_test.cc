@@ -105,3 +105,23 @@ TEST(BadInput, ResumeWithoutCheckpoint)
   EXPECT_TRUE(contains(out, dir)) << out;
   EXPECT_TRUE(contains(out, "no such directory")) << out;
 }
+
+// A fatigue protocol cut short by Coupling/End time: exit 1 before any computation, the entry and
+// the protocol's end named (a shorter run must shorten the protocol itself).
+TEST(BadInput, RunEndingBeforeTheDriveProtocol)
+{
+  std::string out;
+  const std::string dir = temporary_path("bad-protocol-end");
+  EXPECT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                          " -p 'Recruitment/Drive=intermittent' -p 'Recruitment/End time=100'" +
+                          " -p 'Recruitment/Intermittent on time=20'" +
+                          " -p 'Recruitment/Intermittent off time=10'" +
+                          " -p 'Recruitment/Intermittent cycles=3' -p 'Coupling/End time=50'" +
+                          " --no-plot -o " + dir,
+                        &out),
+            1)
+    << out;
+  EXPECT_TRUE(contains(out, "Coupling/End time = 50 ms")) << out;
+  EXPECT_TRUE(contains(out, "ends at 80 ms")) << out;
+  fs::remove_all(dir);
+}
