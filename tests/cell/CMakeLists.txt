@@ -29,6 +29,22 @@ musculus_add_test(test_cell_command
   LABELS unit quick
   PROGRAM)
 
+# The fast scheme for any CellML model: affine states, linearization, partition (issue 16).
+musculus_add_test(test_cellml_fast
+  SOURCES cellml_linearization_test.cc
+  LIBS musculus::cellml musculus::cell
+  LABELS verification quick
+  SIMD)
+
+# Compiled CellML models (issue 16, helper "codegen"): the compiled rhs against the built-in models
+# and the interpreter, the cache, the compiler's errors. Compiles each model once per machine (a
+# cache in the temporary folder).
+musculus_add_test(test_cellml_codegen
+  SOURCES cellml_codegen_test.cc
+  LIBS musculus::cellml musculus::cell
+  LABELS verification quick
+  SIMD)
+
 # Repeated tetanic trains on one cell (issue 18, helper "fatigue"): the protocol, its checks, a short
 # run's summary; and the check against Shorten et al. 2007 (force decline over repeated trains,
 # faster in the fast type, the fast scheme against CVODE over the whole protocol), long.

@@ -159,7 +159,9 @@ TEST(CellmlHodgkinHuxley, BatchEqualsScalar)
           dydt_batch[s].store_unaligned(out.data());
           a_batch[s].store_unaligned(a.data());
           EXPECT_EQ(out[lane], dydt[s]) << "state " << s << " lane " << lane;
-          EXPECT_EQ(a[lane], 0.0);
+          // Every Hodgkin–Huxley state is a Rush–Larsen state (cellml_linearization_test.cc):
+          // a gate's d f / d y = -(alpha + beta), the potential's -g_total / C_m.
+          EXPECT_LT(a[lane], 0.0) << "state " << s << " lane " << lane;
         }
     }
 }

@@ -358,7 +358,9 @@ TEST(CellmlCellModel, FindsPotentialCapacitanceAndStimulus)
   EXPECT_THROW(fast.set_parameter("vS", 1), InputError);                  // a state
   EXPECT_THROW(fast.set_parameter("g_Na_bar", std::nan("")), InputError); // not finite
 
-  CellmlCellModel hh(shared_data("cellml/hodgkin_huxley_1952.cellml"), {"hh", "", "", "", 1.0});
+  CellmlCellModelOptions named;
+  named.name = "hh";
+  CellmlCellModel hh(shared_data("cellml/hodgkin_huxley_1952.cellml"), named);
   EXPECT_EQ(hh.name(), "hh");
   EXPECT_EQ(hh.state_info()[hh.membrane_potential_index()].name, "V");
   EXPECT_EQ(hh.membrane_capacitance(), 1.0);

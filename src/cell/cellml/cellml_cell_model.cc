@@ -1,6 +1,7 @@
 #include "cell/cellml/cellml_cell_model.h"
 #include "cell/cell_model_factory.h"
 
+#include "cell/cellml/compiled_cell_model.h"
 #include "cell/cellml/reader.h"
 #include "io/input_error.h"
 
@@ -91,6 +92,17 @@ namespace musculus::cell::cellml
 
     crossbridges = model.find_or_invalid("A_1") != invalid_index &&
                    model.find_or_invalid("A_2") != invalid_index;
+
+    // The partition is found with this model itself, stepping every state explicitly meanwhile
+    // (the analysis uses only rhs()).
+    FastPartition explicit_only{std::vector<bool>(model.states.size(), false), {}};
+    if (options.fast_scheme && !model.states.empty())
+      {
+        analysis = find_fast_partition(model, *this, options.partition);
+        lin      = linearize(model, analysis.partition);
+      }
+    else
+      lin = linearize(model, explicit_only);
   }
 
   double CellmlCellModel::parameter(const std::string &name) const
@@ -194,11 +206,27 @@ namespace musculus::cell::cellml
           out[s][lane] = dydt_lane[s];
       }
     for (unsigned int s = 0; s < n; ++s)
+      dydt[s] = Batch::load_unaligned(out[s].data());
+    if (a == nullptr)
+      return;
+    // The linearization coefficients, lane by lane: the model's variables, then the derivative
+    // variables of the linearization in their order, then the coefficients.
+    const std::size_t n_coefficients = lin.coefficients.size();
+    std::vector<std::array<double, lanes>> coefficients(n_coefficients);
+    const std::size_t n_model_variables = interpreter.description().variables.size();
+    for (std::size_t lane = 0; lane < lanes; ++lane)
       {
-        dydt[s] = Batch::load_unaligned(out[s].data());
-        if (a != nullptr)
-          a[s] = Batch(0.0);
+        for (unsigned int s = 0; s < n; ++s)
+          y_lane[s] = in[s][lane];
+        std::vector<double> values = interpreter.evaluate_variables(t, y_lane.data());
+        values.resize(n_model_variables + lin.variables.size(), 0.0);
+        for (const auto &equation : lin.equations)
+          values[equation.variable] = Interpreter::evaluate(equation.rhs, values.data());
+        for (std::size_t k = 0; k < n_coefficients; ++k)
+          coefficients[k][lane] = Interpreter::evaluate(lin.coefficients[k], values.data());
       }
+    for (std::size_t k = 0; k < n_coefficients; ++k)
+      a[k] = Batch::load_unaligned(coefficients[k].data());
   }
 
   std::unique_ptr<CellModel> make_cell_model_or_cellml(const std::string &name_or_file)
@@ -206,7 +234,7 @@ namespace musculus::cell::cellml
     const std::string suffix = ".cellml";
     if (name_or_file.size() > suffix.size() &&
         name_or_file.compare(name_or_file.size() - suffix.size(), suffix.size(), suffix) == 0)
-      return std::make_unique<CellmlCellModel>(name_or_file);
+      return make_cellml_cell_model(name_or_file, default_cellml_backend());
     return make_cell_model(name_or_file);
   }
 } // namespace musculus::cell::cellml

@@ -2,6 +2,7 @@
 
 #include "cell/cell_model.h"
 #include "cell/cellml/interpreter.h"
+#include "cell/cellml/linearization.h"
 
 #include <memory>
 #include <string>
@@ -25,6 +26,11 @@ namespace musculus::cell::cellml
     /// OwnStimulus::single keeps the stimulus as written for t < this time (ms) and 0 after: the
     /// published Shorten protocol has its first pulse on [0, 0.5) ms and the next at 50 ms.
     double single_stimulus_end = 1.0;
+    /// Find the fast scheme's partition (find_fast_partition()); false: every state explicit, as
+    /// the interpreter alone would step the model.
+    bool fast_scheme = true;
+    /// The settings of find_fast_partition().
+    PartitionOptions partition;
   };
 
   /**
@@ -37,8 +43,11 @@ namespace musculus::cell::cellml
    *   Shorten fast-twitch file, nine 150 uA/cm^2 pulses of 0.5 ms every 50 ms); none replaces it by
    * 0; single keeps it as written for t < single_stimulus_end only. A model without a stimulus
    * variable ignores the setting. The default is none, as for every CellModel.
-   * - rhs_batch loops over the lanes (no SIMD): it serves checks, not production; it returns a = 0
-   * and rush_larsen_states() is all false (no state is declared a gating variable).
+   * - The fast scheme's partition is found from the equations (find_fast_partition(): gating and
+   *   kinetic states by Rush–Larsen, stiff exchanges as chains), unless options.fast_scheme is
+   *   false; rhs_batch returns the linearization coefficients of linearize() for it. rhs_batch
+   *   loops over the lanes (no SIMD): the interpreter serves checks; CompiledCellModel is the fast
+   *   path.
    */
   class CellmlCellModel : public CellModel
   {
@@ -66,6 +75,16 @@ namespace musculus::cell::cellml
                    const Batch &i_app,
                    Batch *dydt,
                    Batch *a = nullptr) const override;
+
+    std::vector<bool> rush_larsen_states() const override { return lin.partition.rush_larsen; }
+    std::vector<std::vector<unsigned int>> stiff_chains() const override
+    {
+      return lin.partition.chains;
+    }
+    /// The fast scheme's partition and its linearization coefficients as expressions.
+    const Linearization &linearization() const { return lin; }
+    /// What find_fast_partition() measured (empty when options.fast_scheme is false).
+    const PartitionAnalysis &partition_analysis() const { return analysis; }
 
     /// A copy with the same parameters, options and own-stimulus setting.
     std::unique_ptr<CellModel> clone() const override
@@ -103,6 +122,8 @@ namespace musculus::cell::cellml
     unsigned int stimulus           = invalid_index;
     double single_stimulus_end;
     bool crossbridges = false;
+    Linearization lin;
+    PartitionAnalysis analysis;
   };
 
   /**
