@@ -17,3 +17,6 @@ endfunction()
 musculus_add_benchmark(bench_mechanics SOURCES bench_mechanics.cc LIBS musculus::mechanics musculus::anatomy)
 musculus_add_benchmark(bench_cell SOURCES bench_cell.cc LIBS musculus::cell SIMD)
 musculus_add_benchmark(bench_fiber SOURCES bench_fiber.cc LIBS musculus::fiber SIMD)
+# CellML models (issue 16): built-in vs compiled vs interpreted Shorten, read from the shared data.
+musculus_add_benchmark(bench_cellml SOURCES bench_cellml.cc LIBS musculus::cellml musculus::cell SIMD)
+target_compile_definitions(bench_cellml PRIVATE MUSCULUS_SHARED_DATA="${MUSCULUS_SHARED_DATA}")

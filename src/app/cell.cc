@@ -7,6 +7,7 @@
 #include "cell/cell_model.h"
 #include "cell/cell_model_factory.h"
 #include "cell/cellml/cellml_cell_model.h"
+#include "cell/cellml/compiled_cell_model.h"
 #include "cell/integrators.h"
 #include "cell/tetanic_trains.h"
 #include "io/csv.h"
@@ -30,6 +31,7 @@ namespace musculus::app
       std::string stimulus = "single";
       std::string output;
       std::string integrator = "cvode";
+      std::string cellml_backend; ///< --cellml-backend; empty: default_cellml_backend()
       double dt              = cell::default_fast_dt;
       std::vector<std::string> settings;
       double relaxation_time    = 0.0;
@@ -122,6 +124,9 @@ namespace musculus::app
         throw InputError("--output-interval must be a positive number of ms (got " +
                          std::to_string(options.interval) + ")");
 
+      if (!options.cellml_backend.empty())
+        cell::cellml::set_default_cellml_backend(
+          cell::cellml::parse_cellml_backend(options.cellml_backend, "--cellml-backend"));
       auto model = cell::cellml::make_cell_model_or_cellml(options.model);
       for (const auto &setting : options.settings)
         apply_setting(*model, setting);
@@ -216,6 +221,11 @@ namespace musculus::app
       model_help += " " + name;
     model_help += ", or a CellML file FILE.cellml";
     command->add_option("--model", options->model, model_help)->capture_default_str();
+    command->add_option("--cellml-backend",
+                        options->cellml_backend,
+                        "For a CellML model: auto (compiled to machine code, cached; the "
+                        "interpreter with a warning if that fails), compiled, or interpreter "
+                        "(default: $MUSCULUS_CELLML_BACKEND, else auto)");
     command
       ->add_option("--duration",
                    options->duration,

@@ -655,6 +655,16 @@ TEST(CellmlCodegen, NoCompilerFallsBackWithAWarning)
   EXPECT_EQ(dynamic_cast<const cellml::CompiledCellModel *>(fallback.get()), nullptr);
   EXPECT_NE(warning.find("no C++ compiler found"), std::string::npos) << warning;
 
+  // A cache folder that cannot be made: the same fallback.
+  cellml::CompileOptions unwritable;
+  unwritable.cache_directory = "/proc/musculus-no-cache";
+  ::testing::internal::CaptureStderr();
+  const auto without_cache =
+    cellml::make_cellml_cell_model(file, cellml::CellmlBackend::automatic, {}, unwritable);
+  const std::string cache_warning = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(dynamic_cast<const cellml::CompiledCellModel *>(without_cache.get()), nullptr);
+  EXPECT_NE(cache_warning.find("MUSCULUS_CACHE_DIR"), std::string::npos) << cache_warning;
+
   ::testing::internal::CaptureStderr();
   const auto interpreted =
     cellml::make_cellml_cell_model(file, cellml::CellmlBackend::interpreter, {}, options);

@@ -283,6 +283,9 @@ namespace musculus::cell::cellml
     const std::string compiler = resolve_compiler(compile);
     std::vector<std::string> flags =
       compile.flags.empty() ? split(MUSCULUS_KERNEL_FLAGS) : compile.flags;
+    // The kernel's own copies of xsimd's functions stay its own (no interposition by the
+    // program's, no calls through the PLT); the entry points are marked visible in the source.
+    flags.push_back("-fvisibility=hidden");
     flags.insert(flags.end(), compile.extra_flags.begin(), compile.extra_flags.end());
     const std::string include = kernel_include_directory();
     flags.push_back("-I" + include);
@@ -375,11 +378,17 @@ namespace musculus::cell::cellml
     if (!io::is_executable(compiler))
       throw CompileError(where + " cannot be compiled: no C++ compiler found (tried '" + compiler +
                          "'; set MUSCULUS_CXX to one)");
-    {
-      io::AtomicFile out(source_file);
-      out.stream() << kernel.source;
-      out.commit();
-    }
+    try
+      {
+        io::AtomicFile out(source_file);
+        out.stream() << kernel.source;
+        out.commit();
+      }
+    catch (const InputError &e)
+      {
+        throw CompileError(where + " cannot be compiled: " + e.what() +
+                           " (set MUSCULUS_CACHE_DIR to a writable folder)");
+      }
 
     static std::atomic<unsigned long> counter{0};
     const std::string suffix =
