@@ -159,9 +159,12 @@ TEST(CellmlHodgkinHuxley, BatchEqualsScalar)
           dydt_batch[s].store_unaligned(out.data());
           a_batch[s].store_unaligned(a.data());
           EXPECT_EQ(out[lane], dydt[s]) << "state " << s << " lane " << lane;
-          // Every Hodgkin–Huxley state is a Rush–Larsen state (cellml_linearization_test.cc):
-          // a gate's d f / d y = -(alpha + beta), the potential's -g_total / C_m.
-          EXPECT_LT(a[lane], 0.0) << "state " << s << " lane " << lane;
+          // The gates are Rush–Larsen states (cellml_linearization_test.cc), d f / d y =
+          // -(alpha + beta); the potential is stepped explicitly (coefficient 0).
+          if (s == model.membrane_potential_index())
+            EXPECT_EQ(a[lane], 0.0) << "lane " << lane;
+          else
+            EXPECT_LT(a[lane], 0.0) << "state " << s << " lane " << lane;
         }
     }
 }

@@ -129,8 +129,9 @@ namespace musculus::cell::cellml
   /**
    * A cell model by name or file: a built-in name (cell::make_cell_model: shorten-fast,
    * shorten-slow, hodgkin-huxley), or, for a name ending in ".cellml", the CellML 1.0/1.1 file at
-   * that path behind CellmlCellModel (default options). InputError naming the file or the name
-   * otherwise.
+   * that path with default options and the default backend (compiled_cell_model.h:
+   * default_cellml_backend(), compiled unless that is impossible). InputError naming the file or
+   * the name otherwise.
    */
   std::unique_ptr<CellModel> make_cell_model_or_cellml(const std::string &name_or_file);
 } // namespace musculus::cell::cellml

@@ -99,7 +99,17 @@ namespace musculus::cell::cellml
         if (t < options.pulse_duration && t_next > options.pulse_duration)
           t_next = options.pulse_duration;
         const double i_app = t < options.pulse_duration ? pulse : 0.0;
-        cvode.advance(cell, t, t_next, i_app, y);
+        try
+          {
+            cvode.advance(cell, t, t_next, i_app, y);
+          }
+        catch (const SolverError &)
+          {
+            // A model that cannot be integrated along the test twitch (a rate that is NaN
+            // somewhere, say a piecewise without otherwise) is partitioned on the samples so far;
+            // running it will report the problem where it occurs.
+            break;
+          }
         t = t_next;
         sample(t, t < options.pulse_duration ? pulse : 0.0, y);
       }
@@ -174,7 +184,11 @@ namespace musculus::cell::cellml
       {
         if (in_chain[s])
           continue;
-        partition.rush_larsen[s] = affine[s] || diagonal[s] > options.stiff_rate;
+        // The membrane potential stays explicit unless it is stiff on its own, as in the built-in
+        // models: in a fibre it is also the cable's unknown, and the cable's splitting was
+        // verified with it stepped so.
+        const bool potential     = s == cell.membrane_potential_index();
+        partition.rush_larsen[s] = (affine[s] && !potential) || diagonal[s] > options.stiff_rate;
         if (!partition.rush_larsen[s] && diagonal[s] > analysis.max_explicit_rate)
           {
             analysis.max_explicit_rate = diagonal[s];

@@ -113,7 +113,8 @@ namespace musculus::cell::cellml
    *   paths (a state has at most two links, no cycles, at most max_chain_length states), and each
    *   path of two or more states becomes a stiff chain, stepped linearly implicitly;
    * - every other state whose rate is affine in itself (affine_states()) is a Rush–Larsen state,
-   *   and so is any other state stiff on its own (|J_ss| above the stiff rate), linearized;
+   *   except the membrane potential (explicit, as in the built-in models), and so is any other
+   *   state stiff on its own (|J_ss| above the stiff rate), linearized;
    * - the rest is explicit.
    * @p cell must evaluate @p model's equations (its states in the order of model.states), with no
    * own stimulus; its rush_larsen_states() and stiff_chains() are not used.
