@@ -22,6 +22,7 @@
 #include "cell/integrators.h"
 
 #include "approx.h"
+#include "cell_test_support.h"
 #include "cellml_test_text.h"
 
 #include <gtest/gtest.h>
@@ -38,15 +39,17 @@
 using namespace musculus;
 using namespace musculus::cell;
 using musculus::testing::shared_data;
+using musculus::testing::twitch_states;
+using musculus::testing::twitch_times;
 
 namespace
 {
   namespace fs = std::filesystem;
 
-  const std::string fast_file = "cellml/shorten_ocallaghan_davidson_soboleva_2007.cellml";
-  const std::string slow_file = "cellml/shorten_slow_twitch_TK_2014_12_08.cellml";
-  const std::string hh_file   = "cellml/hodgkin_huxley_1952.cellml";
-  const std::string mod_file  = "cellml/shorten_mod_2011_07_04.cellml";
+  const std::string &fast_file = musculus::testing::shorten_fast_file;
+  const std::string &slow_file = musculus::testing::shorten_slow_file;
+  const std::string &hh_file   = musculus::testing::hodgkin_huxley_file;
+  const std::string mod_file   = "cellml/shorten_mod_2011_07_04.cellml";
 
   /// The cache of these tests: kept between runs (the names hash the source), apart from the
   /// user's.
@@ -109,36 +112,6 @@ namespace
     return out.str();
   }
 
-  /// States along a twitch of @p model (CVODE, tight tolerance): a pulse of @p amplitude uA/cm^2
-  /// on [0, 0.5) ms, then nothing. (t, y, i_app) at @p times.
-  std::vector<std::tuple<double, std::vector<double>, double>>
-  twitch_states(const CellModel &model, const double amplitude, const std::vector<double> &times)
-  {
-    CvodeOptions options;
-    options.relative_tolerance = 1e-8;
-    options.absolute_tolerance = 1e-10;
-    options.max_step           = 0.05;
-    CvodeIntegrator cvode(options);
-    std::vector<double> y = model.initial_state();
-    std::vector<std::tuple<double, std::vector<double>, double>> states;
-    double t = 0;
-    for (const double t_next : times)
-      {
-        if (t < 0.5 && t_next > 0.5)
-          {
-            cvode.advance(model, t, 0.5, amplitude, y);
-            t = 0.5;
-          }
-        if (t_next > t)
-          cvode.advance(model, t, t_next, t < 0.5 ? amplitude : 0.0, y);
-        t = t_next;
-        states.emplace_back(t, y, t < 0.5 ? amplitude : 0.0);
-      }
-    return states;
-  }
-
-  const std::vector<double> twitch_times =
-    {0.0, 0.1, 0.25, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10., 15., 20., 30., 45.};
 
   std::vector<std::string> state_names(const CellModel &model)
   {

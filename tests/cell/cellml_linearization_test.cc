@@ -25,9 +25,9 @@ using musculus::testing::shared_data;
 
 namespace
 {
-  const std::string fast_file = "cellml/shorten_ocallaghan_davidson_soboleva_2007.cellml";
-  const std::string slow_file = "cellml/shorten_slow_twitch_TK_2014_12_08.cellml";
-  const std::string hh_file   = "cellml/hodgkin_huxley_1952.cellml";
+  const std::string &fast_file = musculus::testing::shorten_fast_file;
+  const std::string &slow_file = musculus::testing::shorten_slow_file;
+  const std::string &hh_file   = musculus::testing::hodgkin_huxley_file;
 
   /// The names of the states in @p states (positions), for messages.
   std::string names(const cellml::CellmlCellModel &model, const std::vector<unsigned int> &states)
@@ -36,16 +36,6 @@ namespace
     for (const unsigned int s : states)
       text += (text.empty() ? "" : " - ") + model.state_info()[s].name;
     return text;
-  }
-
-  /// States along a twitch of @p model (own stimulus single, CVODE), every @p interval ms.
-  std::vector<std::vector<double>>
-  twitch_states(const CellModel &model, const double duration, const double interval)
-  {
-    auto copy = model.clone();
-    copy->set_own_stimulus(OwnStimulus::single);
-    CvodeIntegrator cvode;
-    return musculus::testing::integrate(*copy, cvode, copy->initial_state(), duration, interval).y;
   }
 
   /// The rhs of one cell through rhs_batch, with the coefficients (lane 0 holds y).
@@ -87,10 +77,11 @@ namespace
   {
     const auto &partition = model.linearization().partition;
     std::vector<double> f, a;
-    for (const auto &y : twitch_states(model, 20.0, 0.5))
+    // Along a twitch driven through i_app (the slow file has no stimulus of its own).
+    for (const auto &[t, y, i_app] :
+         musculus::testing::twitch_states(model, 150.0, musculus::testing::twitch_times))
       {
         coefficients_at(model, y, f, a);
-        std::vector<double> y_row = y;
         const auto expect =
           [&](const double symbolic, const unsigned int i, const unsigned int j, const char *what) {
             const double numerical = numerical_derivative(model, y, i, j);

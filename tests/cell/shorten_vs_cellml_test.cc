@@ -20,6 +20,7 @@
 #include "cell/integrators.h"
 
 #include "approx.h"
+#include "cell_test_support.h"
 
 #include <algorithm>
 #include <cmath>
@@ -28,12 +29,14 @@
 using namespace musculus;
 using namespace musculus::cell;
 using musculus::testing::shared_data;
+using musculus::testing::twitch_states;
+using musculus::testing::twitch_times;
 
 namespace
 {
-  const std::string fast_file = "cellml/shorten_ocallaghan_davidson_soboleva_2007.cellml";
-  const std::string slow_file = "cellml/shorten_slow_twitch_TK_2014_12_08.cellml";
-  const std::string hh_file   = "cellml/hodgkin_huxley_1952.cellml";
+  const std::string &fast_file = musculus::testing::shorten_fast_file;
+  const std::string &slow_file = musculus::testing::shorten_slow_file;
+  const std::string &hh_file   = musculus::testing::hodgkin_huxley_file;
 
   /// A built-in model, the CellML model, and for every built-in state its index in the CellML
   /// model.
@@ -92,42 +95,6 @@ namespace
     }
   };
 
-  /**
-   * States along a twitch of the CellML model itself (integrated by CVODE at tight tolerance; any
-   * integrator would do: the states only need to be the states a twitch visits): an applied pulse
-   * of
-   * @p amplitude uA/cm^2 on [0, 0.5) ms from the initial state, then nothing. Returns (t, y,
-   * i_app).
-   */
-  std::vector<std::tuple<double, std::vector<double>, double>>
-  twitch_states(const CellModel &model, const double amplitude, const std::vector<double> &times)
-  {
-    CvodeOptions options;
-    options.relative_tolerance = 1e-8;
-    options.absolute_tolerance = 1e-10;
-    options.max_step           = 0.05;
-    CvodeIntegrator cvode(options);
-    std::vector<double> y = model.initial_state();
-    std::vector<std::tuple<double, std::vector<double>, double>> states;
-    double t = 0;
-    for (const double t_next : times)
-      {
-        // Stop at the end of the pulse so that no step straddles it.
-        if (t < 0.5 && t_next > 0.5)
-          {
-            cvode.advance(model, t, 0.5, amplitude, y);
-            t = 0.5;
-          }
-        if (t_next > t)
-          cvode.advance(model, t, t_next, t < 0.5 ? amplitude : 0.0, y);
-        t = t_next;
-        states.emplace_back(t, y, t < 0.5 ? amplitude : 0.0);
-      }
-    return states;
-  }
-
-  const std::vector<double> twitch_times =
-    {0.0, 0.1, 0.25, 0.4, 0.5, 0.6, 0.75, 1.0, 1.5, 2.0, 3.0, 5.0, 7.5, 10., 15., 20., 30., 45.};
 
   void compare_along_twitch(const Comparison &c, const double amplitude, const std::string &what)
   {
