@@ -16,7 +16,10 @@
 #include "approx.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 
 using namespace musculus;
@@ -292,4 +295,48 @@ TEST(CellmlLinearization, ShortenFileReachesTheBuiltInStepAndAccuracy)
       EXPECT_LE(coarse.max_dA_2_relative, 5e-3);
       EXPECT_LE(coarse.max_dvS, 2.0);
     }
+}
+
+// If this fails, the partition cache returns something other than the analysis it stands for, or
+// does not skip the analysis the second time (the next construction of a model must start at
+// once).
+TEST(CellmlLinearization, PartitionCacheGivesTheSameAnalysis)
+{
+  namespace fs          = std::filesystem;
+  const fs::path folder = fs::temp_directory_path() / "musculus-partition-cache-test";
+  fs::remove_all(folder);
+  const auto model = cellml::read_cellml(shared_data(fast_file));
+  cellml::CellmlCellModelOptions no_partition;
+  no_partition.fast_scheme = false;
+  const cellml::CellmlCellModel cell(model, no_partition);
+
+  const auto start    = std::chrono::steady_clock::now();
+  const auto computed = cellml::cached_fast_partition(model, cell, {}, folder.string());
+  const auto middle   = std::chrono::steady_clock::now();
+  const auto cached   = cellml::cached_fast_partition(model, cell, {}, folder.string());
+  const auto end      = std::chrono::steady_clock::now();
+  ASSERT_EQ(std::distance(fs::directory_iterator(folder / "partition"), fs::directory_iterator()),
+            1);
+  EXPECT_EQ(cached.partition.rush_larsen, computed.partition.rush_larsen);
+  EXPECT_EQ(cached.partition.chains, computed.partition.chains);
+  EXPECT_EQ(cached.max_diagonal, computed.max_diagonal);
+  EXPECT_EQ(cached.link_rate, computed.link_rate);
+  EXPECT_EQ(cached.max_explicit_rate, computed.max_explicit_rate);
+  EXPECT_EQ(cached.stiffest_explicit, computed.stiffest_explicit);
+  EXPECT_EQ(cached.analysed_time, computed.analysed_time);
+  // Reading a few kB against integrating a twitch and 401 Jacobians.
+  EXPECT_LT(end - middle, (middle - start) / 10);
+
+  // Other options are another entry; a damaged entry is computed again, not trusted.
+  cellml::PartitionOptions other;
+  other.stiff_rate = 200.0;
+  cellml::cached_fast_partition(model, cell, other, folder.string());
+  EXPECT_EQ(std::distance(fs::directory_iterator(folder / "partition"), fs::directory_iterator()),
+            2);
+  for (const auto &entry : fs::directory_iterator(folder / "partition"))
+    std::ofstream(entry.path()) << "musculus fast partition 2\n56\n1 0\n";
+  const auto again = cellml::cached_fast_partition(model, cell, {}, folder.string());
+  EXPECT_EQ(again.partition.chains, computed.partition.chains);
+  EXPECT_EQ(again.max_diagonal, computed.max_diagonal);
+  fs::remove_all(folder);
 }

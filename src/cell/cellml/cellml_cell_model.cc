@@ -98,7 +98,10 @@ namespace musculus::cell::cellml
     FastPartition explicit_only{std::vector<bool>(model.states.size(), false), {}};
     if (options.fast_scheme && !model.states.empty())
       {
-        analysis = find_fast_partition(model, *this, options.partition);
+        analysis = cached_fast_partition(model,
+                                         *this,
+                                         options.partition,
+                                         options.cache_partition ? cellml_cache_directory() : "");
         lin      = linearize(model, analysis.partition);
       }
     else

@@ -31,6 +31,10 @@ namespace musculus::cell::cellml
     bool fast_scheme = true;
     /// The settings of find_fast_partition().
     PartitionOptions partition;
+    /// Keep the partition in the cache folder of compiled models (cellml_cache_directory(), see
+    /// cached_fast_partition()), so that the next construction of the same model skips the
+    /// analysis.
+    bool cache_partition = true;
   };
 
   /**

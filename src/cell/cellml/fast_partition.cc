@@ -5,11 +5,17 @@
 
 #include "cell/cell_model.h"
 #include "cell/integrators.h"
+#include "io/atomic_file.h"
+#include "io/checkpoint_archive.h"
 #include "io/input_error.h"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <numeric>
+#include <sstream>
 
 namespace musculus::cell::cellml
 {
@@ -35,6 +41,137 @@ namespace musculus::cell::cellml
           for (std::size_t i = 0; i < n; ++i)
             jacobian[i * n + j] = (f1[i] - f0[i]) / h;
         }
+    }
+
+    /// Raise when the analysis changes what it finds for the same model, so old caches are not
+    /// used.
+    constexpr int analysis_version = 2;
+
+    /// A double exactly, as C99 hexadecimal.
+    std::string exact(const double x)
+    {
+      char text[64];
+      std::snprintf(text, sizeof(text), "%a", x);
+      return text;
+    }
+
+    void write_expression(std::ostream &out, const Expression &e)
+    {
+      out << '(' << static_cast<int>(e.op);
+      if (e.op == Operator::constant)
+        out << ' ' << exact(e.value);
+      if (e.op == Operator::variable)
+        out << ' ' << e.variable;
+      if (e.has_otherwise)
+        out << " o";
+      for (const auto &argument : e.arguments)
+        write_expression(out, argument);
+      out << ')';
+    }
+
+    /// Everything find_fast_partition() depends on, as text.
+    std::string partition_key(const ModelDescription &model,
+                              const CellModel &cell,
+                              const PartitionOptions &options)
+    {
+      std::ostringstream key;
+      key << "musculus fast partition " << analysis_version << '\n';
+      for (const auto &v : model.variables)
+        key << v.name << ' ' << v.component << ' ' << static_cast<int>(v.kind) << ' ' << v.index
+            << ' ' << exact(v.initial_value) << '\n';
+      for (const auto *equations : {&model.algebraic_equations, &model.rate_equations})
+        for (const auto &equation : *equations)
+          {
+            key << equation.variable << ' ';
+            write_expression(key, equation.rhs);
+            key << '\n';
+          }
+      for (const auto &parameter : cell.parameter_info())
+        key << exact(cell.parameter(parameter.component + "." + parameter.name)) << ' ';
+      key << "\n"
+          << cell.membrane_potential_index() << ' ' << exact(cell.membrane_capacitance()) << ' '
+          << exact(options.stiff_rate) << ' ' << exact(options.exchange_ratio) << ' '
+          << exact(options.analysis_time) << ' ' << exact(options.sample_interval) << ' '
+          << exact(options.pulse_charge) << ' ' << exact(options.pulse_duration) << ' '
+          << options.max_chain_length << '\n';
+      return key.str();
+    }
+
+    void write_analysis(std::ostream &out, const PartitionAnalysis &a)
+    {
+      out << "musculus fast partition " << analysis_version << '\n'
+          << a.partition.rush_larsen.size() << '\n';
+      for (const bool rl : a.partition.rush_larsen)
+        out << (rl ? 1 : 0) << ' ';
+      out << '\n' << a.partition.chains.size() << '\n';
+      for (const auto &chain : a.partition.chains)
+        {
+          out << chain.size();
+          for (const unsigned int s : chain)
+            out << ' ' << s;
+          out << '\n';
+        }
+      for (const double d : a.max_diagonal)
+        out << exact(d) << ' ';
+      out << '\n' << a.link_rate.size();
+      for (const double r : a.link_rate)
+        out << ' ' << exact(r);
+      out << '\n'
+          << exact(a.max_explicit_rate) << ' ' << a.stiffest_explicit << ' '
+          << exact(a.analysed_time) << "\nend\n";
+    }
+
+    /// Reads what write_analysis() wrote for @p n_states states; false if anything is off.
+    bool read_analysis(std::istream &in, const unsigned int n_states, PartitionAnalysis &a)
+    {
+      std::string word, tag, end;
+      int version   = 0;
+      std::size_t n = 0, n_chains = 0, n_links = 0;
+      if (!(in >> word >> tag >> tag >> version >> n) || version != analysis_version ||
+          n != n_states)
+        return false;
+      // strtod reads the hexadecimal floats written by exact().
+      const auto number = [&](double &x) {
+        std::string text;
+        if (!(in >> text))
+          return false;
+        char *stop = nullptr;
+        x          = std::strtod(text.c_str(), &stop);
+        return stop != text.c_str() && *stop == '\0';
+      };
+      a.partition.rush_larsen.assign(n, false);
+      for (std::size_t s = 0; s < n; ++s)
+        {
+          int rl = 0;
+          if (!(in >> rl))
+            return false;
+          a.partition.rush_larsen[s] = rl != 0;
+        }
+      if (!(in >> n_chains) || n_chains > n)
+        return false;
+      a.partition.chains.assign(n_chains, {});
+      for (auto &chain : a.partition.chains)
+        {
+          std::size_t m = 0;
+          if (!(in >> m) || m < 2 || m > n)
+            return false;
+          chain.resize(m);
+          for (auto &s : chain)
+            if (!(in >> s) || s >= n)
+              return false;
+        }
+      a.max_diagonal.assign(n, 0.0);
+      for (double &d : a.max_diagonal)
+        if (!number(d))
+          return false;
+      if (!(in >> n_links) || n_links > n)
+        return false;
+      a.link_rate.assign(n_links, 0.0);
+      for (double &r : a.link_rate)
+        if (!number(r))
+          return false;
+      return number(a.max_explicit_rate) && (in >> a.stiffest_explicit) &&
+             a.stiffest_explicit < n && number(a.analysed_time) && (in >> end) && end == "end";
     }
 
     /// Union–find over the states, for the cycle test of the path cover.
@@ -147,6 +284,7 @@ namespace musculus::cell::cellml
 
     PartitionAnalysis analysis;
     analysis.max_diagonal    = diagonal;
+    analysis.analysed_time   = t;
     FastPartition &partition = analysis.partition;
     partition.rush_larsen.assign(n, false);
     std::vector<bool> in_chain(n, false);
@@ -194,6 +332,44 @@ namespace musculus::cell::cellml
             analysis.max_explicit_rate = diagonal[s];
             analysis.stiffest_explicit = s;
           }
+      }
+    return analysis;
+  }
+
+  PartitionAnalysis cached_fast_partition(const ModelDescription &model,
+                                          const CellModel &cell,
+                                          const PartitionOptions &options,
+                                          const std::string &cache_directory)
+  {
+    if (cache_directory.empty())
+      return find_fast_partition(model, cell, options);
+    namespace fs          = std::filesystem;
+    const fs::path folder = fs::path(cache_directory) / "partition";
+    char name[32];
+    std::snprintf(name,
+                  sizeof(name),
+                  "%016llx.txt",
+                  static_cast<unsigned long long>(
+                    io::fnv1a_64(partition_key(model, cell, options))));
+    const std::string file = (folder / name).string();
+    {
+      std::ifstream in(file);
+      PartitionAnalysis cached;
+      if (in && read_analysis(in, static_cast<unsigned int>(model.states.size()), cached))
+        return cached;
+    }
+    PartitionAnalysis analysis = find_fast_partition(model, cell, options);
+    try
+      {
+        std::error_code error;
+        fs::create_directories(folder, error);
+        io::AtomicFile out(file);
+        write_analysis(out.stream(), analysis);
+        out.commit();
+      }
+    catch (const std::exception &)
+      {
+        // The cache is an optimization: a folder that cannot be written costs the analysis again.
       }
     return analysis;
   }

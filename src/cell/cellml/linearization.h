@@ -103,6 +103,8 @@ namespace musculus::cell::cellml
     /// The largest |d f_s / d y_s| of a state stepped explicitly (1/ms), and that state.
     double max_explicit_rate       = 0.0;
     unsigned int stiffest_explicit = 0;
+    /// How far the test twitch got (ms): analysis_time, or less where CVODE failed on the model.
+    double analysed_time = 0.0;
   };
 
   /**
@@ -122,4 +124,17 @@ namespace musculus::cell::cellml
   PartitionAnalysis find_fast_partition(const ModelDescription &model,
                                         const CellModel &cell,
                                         const PartitionOptions &options = PartitionOptions());
+
+  /**
+   * find_fast_partition() through a cache: the file @p cache_directory/partition/HASH.txt, HASH
+   * the FNV-1a hash of everything the analysis depends on (the model's equations, initial values
+   * and parameters as @p cell has them, its membrane potential and capacitance, @p options and the
+   * analysis' version). Read if it is there and whole; otherwise computed and written atomically
+   * (a cache that cannot be written is skipped silently: it only saves the 0.1–0.5 s of the
+   * analysis). An empty @p cache_directory computes without a cache.
+   */
+  PartitionAnalysis cached_fast_partition(const ModelDescription &model,
+                                          const CellModel &cell,
+                                          const PartitionOptions &options,
+                                          const std::string &cache_directory);
 } // namespace musculus::cell::cellml
