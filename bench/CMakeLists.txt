@@ -16,6 +16,8 @@ endfunction()
 
 musculus_add_benchmark(bench_mechanics SOURCES bench_mechanics.cc LIBS musculus::mechanics musculus::anatomy)
 musculus_add_benchmark(bench_cell SOURCES bench_cell.cc LIBS musculus::cell SIMD)
+# The cell kernels against the core's peak (issue 15): counted flops, measured peak.
+musculus_add_benchmark(bench_cell_roofline SOURCES bench_cell_roofline.cc LIBS musculus::cell SIMD)
 musculus_add_benchmark(bench_fiber SOURCES bench_fiber.cc LIBS musculus::fiber SIMD)
 # CellML models (issue 16): built-in vs compiled vs interpreted Shorten, read from the shared data.
 musculus_add_benchmark(bench_cellml SOURCES bench_cellml.cc LIBS musculus::cellml musculus::cell SIMD)
