@@ -167,6 +167,19 @@ namespace musculus::coupling
     return values;
   }
 
+  std::vector<std::vector<double>> ActivationTransfer::cable_node_weights() const
+  {
+    std::vector<std::vector<double>> w(layout.local_cables.size());
+    for (std::size_t j = 0; j < w.size(); ++j)
+      w[j].assign(cable_n_nodes[layout.local_cables[j]], 0.0);
+    for (const LocalPoint &p : local)
+      {
+        w[p.cable][p.left] += 1.0 - p.weight;
+        w[p.cable][p.left + 1] += p.weight;
+      }
+    return w;
+  }
+
   template <typename TermOf>
   std::vector<double> ActivationTransfer::reduce(const TermOf &term_of) const
   {

@@ -100,6 +100,14 @@ namespace musculus::coupling
     /// Both stages, without the fibre-point field. Collective.
     std::vector<double>
     cables_to_gauss_points(const std::vector<std::vector<double>> &cable_values) const;
+    /**
+     * Per cable of this process (local index) and node, the fibre points it stands for: the sum of
+     * the interpolation weights with which the fibre points sampling the cable take this node's
+     * value. A field's mean over the fibre points of a set of cables is then
+     * sum_ki w_ki c_ki / sum_ki w_ki (linear interpolation), with sum_ki w_ki the number of their
+     * fibre points. The weights do not depend on the layout (fibre points in their order).
+     */
+    std::vector<std::vector<double>> cable_node_weights() const;
 
   private:
     /// A fibre point of one of this process's cables.

@@ -8,6 +8,7 @@
 #include "coupling/coupled_simulation_impl.h"
 
 #include "coupling/collective.h"
+#include "coupling/exact_sum.h"
 #include "coupling/run_record.h"
 #include "coupling/setup.h"
 #include "io/checkpoint_archive.h"
@@ -134,6 +135,108 @@ namespace musculus::coupling
            << (n_processes > 1 ? " on " + std::to_string(n_processes) + " processes" : "") << ", "
            << transfer->n_fibre_points() << " fibre points, " << transfer->n_gauss_points()
            << " Gauss points, " << solver->n_dofs() << " DoFs" << std::endl;
+    collectively(comm, [&] { setup_cell_states(); });
+  }
+
+  void CoupledSimulation::Impl::setup_cell_states()
+  {
+    // The states that carry activation and fatigue (doc/model.md section 11), those the type's
+    // cell model has (a Hodgkin-Huxley fibre: its membrane potential only).
+    const char *type_names[2] = {"slow", "fast"};
+    std::vector<std::string> names;
+    cell_state_columns.clear();
+    for (unsigned int type = 0; type < 2; ++type)
+      {
+        const cell::CellModel &model = *cells[type].model;
+        const auto &info             = model.state_info();
+        auto add = [&](const unsigned int s, const bool recruited, const std::string &suffix) {
+          cell_state_columns.push_back({type, s, recruited});
+          names.push_back(std::string(type_names[type]) + "_" + info[s].name + suffix);
+        };
+        int A_2 = -1;
+        for (const std::string name : {"A_1", "A_2", "K_t", "P", "P_SR", "P_C_SR"})
+          for (unsigned int s = 0; s < info.size(); ++s)
+            if (info[s].name == name)
+              {
+                add(s, false, "");
+                if (name == "A_2")
+                  A_2 = static_cast<int>(s);
+              }
+        add(model.membrane_potential_index(), false, "");
+        if (A_2 >= 0)
+          add(static_cast<unsigned int>(A_2), true, "_recruited");
+      }
+    record.set_cell_state_columns(names);
+
+    // Each cable node weighs the fibre points it stands for (the fibres an MU's representative
+    // cable carries, doc/model.md section 5), so that a mean is the one over the muscle's fibre
+    // points of the type, as the homogenization sees them. The weights over the type's number of
+    // fibre points (the same count on every process) keep the terms of the exact sums below 1.
+    std::array<double, 2> n_points{{0, 0}};
+    for (const anatomy::Fibre &f : fibres.fibres)
+      n_points[anatomy::type_code(mu_pool.motor_units[f.motor_unit].type)] += f.points.size();
+    cell_state_weight = transfer->cable_node_weights();
+    for (unsigned int k = 0; k < cell_state_weight.size(); ++k)
+      {
+        const unsigned int mu   = cables.cable_mu[cables.layout.local_cables[k]];
+        const unsigned int type = anatomy::type_code(mu_pool.motor_units[mu].type);
+        for (double &w : cell_state_weight[k])
+          w /= n_points[type];
+      }
+  }
+
+  std::vector<double> CoupledSimulation::Impl::cell_state_means() const
+  {
+    // Per column its sum of weighted node values and (for the recruited MUs' means) of weights,
+    // exact (ExactSum), so that the means are the same bits on any number of processes; a last
+    // entry flags a value out of range on some process.
+    const std::size_t n = cell_state_columns.size();
+    std::vector<ExactSum::Accumulator> sums(2 * n + 1, 0);
+    try
+      {
+        const fiber::FibreGroup &group = cables.group;
+        for (unsigned int k = 0; k < group.n_fibres(); ++k)
+          {
+            const fiber::Fibre &fibre    = group[k];
+            const unsigned int mu        = cables.cable_mu[cables.layout.local_cables[k]];
+            const unsigned int type      = anatomy::type_code(mu_pool.motor_units[mu].type);
+            const bool recruited         = fibre.n_applied_firings() > 0;
+            const std::vector<double> &w = cell_state_weight[k];
+            for (std::size_t c = 0; c < n; ++c)
+              {
+                const CellStateColumn &column = cell_state_columns[c];
+                if (column.type != type || (column.recruited_only && !recruited))
+                  continue;
+                const double *y = fibre.state(column.state);
+                for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
+                  if (w[i] != 0)
+                    {
+                      sums[c] += ExactSum::term(w[i] * y[i]);
+                      sums[n + c] += ExactSum::term(w[i]);
+                    }
+              }
+          }
+      }
+    catch (const SolverError &)
+      {
+        sums.back() = 1;
+      }
+    ExactSum::all_reduce(sums, comm);
+    if (sums.back() != 0)
+      throw SolverError("cell_states.csv: a cell state outside |v| < 16384 (a fibre's state is "
+                        "not a number or diverged)");
+    std::vector<double> means(n);
+    for (std::size_t c = 0; c < n; ++c)
+      {
+        const CellStateColumn &column = cell_state_columns[c];
+        if (!column.recruited_only)
+          // The weights of a type sum to 1 (none of the type: NaN).
+          means[c] = sums[n + c] != 0 ? ExactSum::value(sums[c]) : std::nan("");
+        else
+          means[c] = sums[n + c] != 0 ? ExactSum::value(sums[c]) / ExactSum::value(sums[n + c])
+                                      : std::nan("");
+      }
+    return means;
   }
 
   void CoupledSimulation::Impl::cable_activation(std::vector<std::vector<double>> &a,
@@ -222,8 +325,12 @@ namespace musculus::coupling
 
   void CoupledSimulation::Impl::write_force_row()
   {
+    const std::vector<double> means = cell_state_means();
     if (root())
-      record.write_force_row({t, force, rest_force, drive ? drive->value(t) : std::nan("")});
+      {
+        record.write_force_row({t, force, rest_force, drive ? drive->value(t) : std::nan("")});
+        record.write_cell_state_row(t, means);
+      }
   }
 
   void CoupledSimulation::Impl::select_written_fibres()

@@ -76,7 +76,8 @@ namespace musculus::coupling
    * the terms (A_1 + A_2)/c_trop = s/c_trop and A_2/A_2^max = a of doc/model.md section 8. The
    * coupling is the one place A_2 is normalized.
    *
-   * Outputs (output_dir): force.csv, firings.csv, mechanics.pvd + mechanics_NNNN.pvtu/.vtu,
+   * Outputs (output_dir): force.csv, cell_states.csv (per type, the mean cell states carrying
+   * activation and fatigue), firings.csv, mechanics.pvd + mechanics_NNNN.pvtu/.vtu,
    * fibres.pvd + fibres_NNNN.vtp, a2_max.json (cache), checkpoint.bin, summary.json, run.png.
    * Where each stage lives: src/coupling/README.md.
    *

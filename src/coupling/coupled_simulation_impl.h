@@ -68,7 +68,12 @@ namespace musculus::coupling
     // The stages of run().
     void begin_run();
     recruitment::Firings deliver_firings(double t_next);
+    /// A force.csv row and a cell_states.csv row of time t (collective: the means are reduced).
     void write_force_row();
+    /// The columns of cell_states.csv and the cable nodes' weights in the per-type means.
+    void setup_cell_states();
+    /// The values of a cell_states.csv row (after t), on every process. Collective.
+    std::vector<double> cell_state_means() const;
     void write_paraview();
     /// The fibres of the .vtp files (Output/Fibre every) and their points' fibre-point indices.
     void select_written_fibres();
@@ -103,6 +108,17 @@ namespace musculus::coupling
     mechanics::SolverState saved_mechanics; ///< read by read_checkpoint(), restored by run()
     std::unique_ptr<ActivationTransfer> transfer;
     RunRecord record;
+    /// A cell_states.csv column: the mean of state @p state over the fibre points of type @p type
+    /// (0 slow, 1 fast), or over those of its MUs that have fired (@p recruited_only).
+    struct CellStateColumn
+    {
+      unsigned int type, state;
+      bool recruited_only;
+    };
+    std::vector<CellStateColumn> cell_state_columns;
+    /// Per local cable and node: its fibre points (ActivationTransfer::cable_node_weights()) over
+    /// the number of fibre points of its type.
+    std::vector<std::vector<double>> cell_state_weight;
 
     double t = 0, t_end = 0, dt = 1;
     unsigned long step = 0;

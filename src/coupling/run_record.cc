@@ -108,8 +108,23 @@ namespace musculus::coupling
     return names;
   }
 
+  void RunRecord::set_cell_state_columns(std::vector<std::string> names)
+  {
+    cell_state_columns = std::move(names);
+  }
+
   void RunRecord::start()
   {
+    if (!cell_state_columns.empty())
+      {
+        std::ofstream f(dir + "/cell_states.csv", std::ios::trunc);
+        f << "t_ms";
+        for (const std::string &name : cell_state_columns)
+          f << ',' << name;
+        f << '\n';
+        f.close();
+        open_append(cell_states_file, dir + "/cell_states.csv");
+      }
     {
       std::ofstream f(dir + "/force.csv", std::ios::trunc);
       for (std::size_t i = 0; i < std::size(force_columns); ++i)
@@ -126,6 +141,11 @@ namespace musculus::coupling
   {
     truncate_rows(dir + "/force.csv", force_rows.size());
     truncate_rows(dir + "/firings.csv", n_firings);
+    if (!cell_state_columns.empty())
+      {
+        truncate_rows(dir + "/cell_states.csv", force_rows.size());
+        open_append(cell_states_file, dir + "/cell_states.csv");
+      }
     open_append(force_file, dir + "/force.csv");
     open_append(firings_file, dir + "/firings.csv");
   }
@@ -134,6 +154,7 @@ namespace musculus::coupling
   {
     force_file.close();
     firings_file.close();
+    cell_states_file.close();
   }
 
   std::size_t RunRecord::write_firings(const std::vector<std::vector<double>> &firings)
@@ -159,6 +180,17 @@ namespace musculus::coupling
       force_file << (i ? "," : "") << io::format_shortest(row[i]);
     force_file << '\n' << std::flush;
     force_rows.push_back(std::move(row));
+  }
+
+  void RunRecord::write_cell_state_row(const double t, const std::vector<double> &values)
+  {
+    if (values.size() != cell_state_columns.size())
+      throw std::logic_error("cell_states.csv: " + std::to_string(values.size()) + " values for " +
+                             std::to_string(cell_state_columns.size()) + " columns");
+    cell_states_file << io::format_shortest(t);
+    for (const double v : values)
+      cell_states_file << ',' << io::format_shortest(v);
+    cell_states_file << '\n' << std::flush;
   }
 
   void RunRecord::write_paraview(const double t,

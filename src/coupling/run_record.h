@@ -48,16 +48,27 @@ namespace musculus::coupling
     /// The names of the force.csv columns, in order.
     static std::vector<std::string> force_column_names();
 
-    /// A fresh run: force.csv and firings.csv with their header lines, opened for the rows.
+    /**
+     * The columns of cell_states.csv after t_ms (doc/model.md section 11), set before start() or
+     * resume(); none: no cell_states.csv.
+     */
+    void set_cell_state_columns(std::vector<std::string> names);
+    /// A fresh run: force.csv, firings.csv and cell_states.csv with their header lines, opened for
+    /// the rows.
     void start();
-    /// --resume: force.csv and firings.csv cut back to the rows of the checkpoint, then appended.
+    /**
+     * --resume: force.csv and firings.csv cut back to the rows of the checkpoint, cell_states.csv
+     * to as many rows as force.csv (one each per Output/Force interval), then appended.
+     */
     void resume();
-    /// Closes force.csv and firings.csv.
+    /// Closes force.csv, firings.csv and cell_states.csv.
     void close();
 
     /// One row per firing (time, 1-based MU), sorted by time; returns the number of rows.
     std::size_t write_firings(const std::vector<std::vector<double>> &firings);
     void write_force_row(const ForceSample &sample);
+    /// One cell_states.csv row: @p t and the values of the columns set.
+    void write_cell_state_row(double t, const std::vector<double> &values);
 
     /**
      * The ParaView files of time @p t: the solver's mesh and, with @p fibres, the fibres as
@@ -91,6 +102,7 @@ namespace musculus::coupling
     unsigned long n_firings = 0;
     std::vector<std::pair<double, std::string>> pvd_mechanics, pvd_fibres;
     unsigned int n_paraview = 0;
-    std::ofstream force_file, firings_file;
+    std::vector<std::string> cell_state_columns;
+    std::ofstream force_file, firings_file, cell_states_file;
   };
 } // namespace musculus::coupling

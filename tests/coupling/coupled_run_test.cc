@@ -11,6 +11,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 
 namespace
 {
@@ -103,6 +105,89 @@ namespace
         EXPECT_TRUE(approx(b.force[k], a.force[k], 1e-7 * peak, 1e-7)) << "t = " << a.t[k];
       }
     EXPECT_EQ(count_lines(full + "/firings.csv"), count_lines(dir + "/firings.csv"));
+  }
+
+  std::string file_text(const std::string &filename)
+  {
+    std::ifstream in(filename, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  // cell_states.csv (doc/model.md section 11): one row per force row, per type the mean states; the
+  // mean A_2 of the recruited MUs is at least the type's mean (the others rest at the lowest A_2)
+  // and rises under the drive. If not, the columns or the weights of the means are wrong.
+  TEST(CoupledRun, CellStatesPerType)
+  {
+    const std::string dir = quick_run();
+    std::ifstream in(dir + "/cell_states.csv");
+    std::string header;
+    std::getline(in, header);
+    EXPECT_EQ(header,
+              "t_ms,slow_A_1,slow_A_2,slow_K_t,slow_P,slow_P_SR,slow_P_C_SR,slow_vS,"
+              "slow_A_2_recruited,fast_A_1,fast_A_2,fast_K_t,fast_P,fast_P_SR,fast_P_C_SR,"
+              "fast_vS,fast_A_2_recruited");
+    const ForceTable f = read_force(dir + "/force.csv");
+    std::vector<std::vector<double>> rows;
+    for (std::string line; std::getline(in, line);)
+      {
+        std::vector<double> row;
+        std::istringstream fields(line);
+        for (std::string x; std::getline(fields, x, ',');)
+          row.push_back(x == "nan" ? std::nan("") : std::stod(x));
+        ASSERT_EQ(row.size(), 17u) << line;
+        rows.push_back(row);
+      }
+    ASSERT_EQ(rows.size(), f.t.size());
+    double fast_peak = 0;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      {
+        EXPECT_EQ(rows[k][0], f.t[k]);
+        for (const std::size_t a2 : {2, 10})
+          if (!std::isnan(rows[k][a2 + 6]))
+            {
+              EXPECT_GE(rows[k][a2 + 6], rows[k][a2] * (1 - 1e-12)) << "t = " << rows[k][0];
+            }
+        fast_peak = std::max(fast_peak, rows[k][10]);
+        EXPECT_GT(rows[k][3], 0.0) << "K_t";
+      }
+    EXPECT_TRUE(std::isnan(rows[0][8]) && std::isnan(rows[0][16])) << "no MU fired at t = 0";
+    EXPECT_GT(fast_peak, 2 * rows[0][10]) << "the drive activates the fast fibres";
+  }
+
+  // A stopped run of an intermittent drive (3 cycles of 15 ms on, 10 ms off) resumes and ends with
+  // the uninterrupted run's force.csv, cell_states.csv and firings.csv, bit for bit: stopped at its
+  // first checkpoint (25 ms), continued to 45 ms and then sent back to the 25 ms checkpoint (as a
+  // run killed at 45 ms: rows past its last checkpoint), resumed to the end. If not, some state of
+  // the drive, the fibres or the outputs' bookkeeping is not in the checkpoint.
+  TEST(CoupledRun, IntermittentResumeEqualsUninterrupted)
+  {
+    const std::string run = program() + " run " + source_file("scenarios/quick.prm") +
+                            " -q --no-plot -p Recruitment/Drive=intermittent"
+                            " -p 'Recruitment/Intermittent level=0.5'"
+                            " -p 'Recruitment/Intermittent on time=15'"
+                            " -p 'Recruitment/Intermittent off time=10'"
+                            " -p 'Recruitment/Intermittent cycles=3'"
+                            " -p 'Recruitment/End time=65' -p 'Output/Checkpoint interval=25'";
+    const std::string full = scratch_dir("intermittent"), dir = scratch_dir("intermittent-resume");
+    std::string out;
+    ASSERT_EQ(run_command(run + " -o " + full, &out), 0) << out;
+    ASSERT_EQ(run_command(run + " --stop-at 25 -o " + dir, &out), 0) << out;
+    std::filesystem::copy_file(dir + "/checkpoint.bin", dir + "/checkpoint-25.bin");
+    ASSERT_EQ(run_command(program() + " run -q --no-plot --stop-at 45 --resume " + dir, &out), 0)
+      << out;
+    std::filesystem::copy_file(dir + "/checkpoint-25.bin",
+                               dir + "/checkpoint.bin",
+                               std::filesystem::copy_options::overwrite_existing);
+    ASSERT_EQ(run_command(program() + " run -q --no-plot --resume " + dir, &out), 0) << out;
+    const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
+    EXPECT_TRUE(s["completed"].get<bool>());
+    for (const char *name : {"force.csv", "cell_states.csv", "firings.csv"})
+      {
+        const std::string a = file_text(full + "/" + name), b = file_text(dir + "/" + name);
+        EXPECT_FALSE(a.empty()) << name;
+        EXPECT_TRUE(a == b) << name << " of the resumed run differs from the uninterrupted one";
+      }
+    EXPECT_EQ(count_lines(full + "/force.csv"), 67u) << "a header, t = 0 and every 1 ms step";
   }
 
   // A checkpoint continues only the run it was written by: resuming with other parameters is
