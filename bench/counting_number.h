@@ -19,16 +19,18 @@ namespace musculus::bench
   /// Operations counted by CountedNumber, per category.
   struct OpCounts
   {
-    std::uint64_t add     = 0; ///< + and - (binary)
-    std::uint64_t mul     = 0;
-    std::uint64_t div     = 0;
-    std::uint64_t neg     = 0; ///< unary minus (a sign flip: not a flop)
-    std::uint64_t exp     = 0;
-    std::uint64_t expm1   = 0;
-    std::uint64_t log     = 0;
-    std::uint64_t abs     = 0; ///< a mask: not a flop
-    std::uint64_t compare = 0; ///< not a flop
-    std::uint64_t select  = 0; ///< a blend: not a flop
+    std::uint64_t add = 0; ///< + and - (binary)
+    std::uint64_t mul = 0;
+    std::uint64_t div = 0;
+    /// Of div: by a double (a parameter or literal: could be a multiplication by its reciprocal).
+    std::uint64_t div_by_double = 0;
+    std::uint64_t neg           = 0; ///< unary minus (a sign flip: not a flop)
+    std::uint64_t exp           = 0;
+    std::uint64_t expm1         = 0;
+    std::uint64_t log           = 0;
+    std::uint64_t abs           = 0; ///< a mask: not a flop
+    std::uint64_t compare       = 0; ///< not a flop
+    std::uint64_t select        = 0; ///< a blend: not a flop
 
     /**
      * Floating-point operations: add, mul and div count 1 each; exp, expm1 and log count
@@ -49,6 +51,7 @@ namespace musculus::bench
       add += o.add;
       mul += o.mul;
       div += o.div;
+      div_by_double += o.div_by_double;
       neg += o.neg;
       exp += o.exp;
       expm1 += o.expm1;
@@ -70,6 +73,7 @@ namespace musculus::bench
       item("add", add);
       item("mul", mul);
       item("div", div);
+      item("of which by a double", div_by_double);
       item("exp", exp);
       item("expm1", expm1);
       item("log", log);
@@ -153,6 +157,7 @@ namespace musculus::bench
   }
   inline CountedNumber operator/(const CountedNumber &x, const double y)
   {
+    ++op_counts().div_by_double;
     return x / CountedNumber(y);
   }
   inline CountedNumber operator/(const double x, const CountedNumber &y)
