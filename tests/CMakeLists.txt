@@ -76,4 +76,9 @@ if(musculus_numpy_python)
   add_test(NAME tools.musculus COMMAND ${musculus_numpy_python} ${CMAKE_CURRENT_SOURCE_DIR}/tools/musculus_test.py)
   set_tests_properties(tools.musculus PROPERTIES LABELS "unit;quick" TIMEOUT 120
     ENVIRONMENT "MUSCULUS_BINARY=$<TARGET_FILE:musculus>")
+  # tools/fatigue_summary.py: contractions of a drive, and its table and figure of a 65 ms intermittent run (~10 s).
+  add_test(NAME tools.fatigue_summary
+    COMMAND ${musculus_numpy_python} ${CMAKE_CURRENT_SOURCE_DIR}/tools/fatigue_summary_test.py)
+  set_tests_properties(tools.fatigue_summary PROPERTIES LABELS "unit;quick" TIMEOUT 120
+    ENVIRONMENT "MUSCULUS_BINARY=$<TARGET_FILE:musculus>")
 endif()
