@@ -125,6 +125,7 @@ namespace
 // SERCA pump Ca_1 / (Ca_1 + K)).
 TEST(CellmlLinearization, FindsTheAffineStates)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   const auto hh = cellml::read_cellml(shared_data(hh_file));
   for (const bool affine : cellml::affine_states(hh))
     EXPECT_TRUE(affine);
@@ -143,6 +144,7 @@ TEST(CellmlLinearization, FindsTheAffineStates)
 // wrong: the coefficients the fast scheme steps with are not the model's derivatives.
 TEST(CellmlLinearization, CoefficientsAreTheDerivatives)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   for (const std::string &file : {hh_file, fast_file, slow_file})
     {
       SCOPED_TRACE(file);
@@ -156,6 +158,7 @@ TEST(CellmlLinearization, CoefficientsAreTheDerivatives)
 // terminal cisterna), or leaves a stiff state explicit.
 TEST(CellmlLinearization, FindsTheShortenStiffParts)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   for (const std::string &file : {fast_file, slow_file})
     {
       SCOPED_TRACE(file);
@@ -281,6 +284,7 @@ namespace
 // within 0.05 mV, max |A_2 - ref| <= 5e-4 of the peak at the default step).
 TEST(CellmlLinearization, ShortenFileReachesTheBuiltInStepAndAccuracy)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   for (const std::string &file : {fast_file, slow_file})
     {
       SCOPED_TRACE(file);
@@ -302,6 +306,7 @@ TEST(CellmlLinearization, ShortenFileReachesTheBuiltInStepAndAccuracy)
 // once).
 TEST(CellmlLinearization, PartitionCacheGivesTheSameAnalysis)
 {
+  MUSCULUS_REQUIRE_SHARED_DATA();
   namespace fs          = std::filesystem;
   const fs::path folder = fs::temp_directory_path() / "musculus-partition-cache-test";
   fs::remove_all(folder);
