@@ -29,9 +29,9 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -44,8 +44,8 @@ namespace
    * Floating-point arithmetic instructions of xsimd 8's exp, expm1 and log for
    * xsimd::batch<double> (avx512bw, g++ -O3 -march=native; objdump of a function returning
    * xsimd::exp(x): 40 instructions of which 18 FP add/sub/mul/div and 8 FMA for exp, 53 / 28 + 12
-   * for expm1, 61 / 20 + 10 for log; FMA counted as 2 flops). glibc's scalar exp/log are
-   * table-driven with a similar count of arithmetic instructions.
+   * for expm1, 61 / 20 + 10 for log; FMA counted as 2 flops). The same counts are used for
+   * the scalar kernel (glibc's table-driven exp and log: not measured).
    */
   constexpr double flops_exp   = 26.0;
   constexpr double flops_expm1 = 40.0;
@@ -179,6 +179,14 @@ namespace
     std::copy(x, x + n_chains, acc);
   }
 
+  /// CPU time of this thread (as the benchmarks' rates: a shared core does not lower the peak).
+  double thread_cpu_seconds()
+  {
+    timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+  }
+
   /// n_chains n_inner divisions of doubles (one per chain and round).
   double scalar_div_rounds(double *acc, const double c)
   {
@@ -208,15 +216,15 @@ namespace
     std::copy(x, x + n_chains, acc);
   }
 
-  /// Divisions per second (of doubles, all lanes) of one core: the best of 10 runs of ~10 ms.
+  /// Divisions per second (of doubles, all lanes) of one core (thread CPU time): the best of 10
+  /// runs of ~10 ms.
   double measure_div_peak(const bool simd)
   {
-    using clock      = std::chrono::steady_clock;
     double best      = 0.0;
     const long calls = 2000;
     for (int run = 0; run < 10; ++run)
       {
-        const auto start = clock::now();
+        const double start = thread_cpu_seconds();
         if (simd)
           {
             Batch acc[n_chains];
@@ -234,7 +242,7 @@ namespace
               scalar_div_rounds(acc, 1.000001);
             benchmark::DoNotOptimize(acc);
           }
-        const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const double seconds = thread_cpu_seconds() - start;
         const double n_div   = 1.0 * n_chains * n_inner * calls * (simd ? Batch::size : 1);
         best                 = std::max(best, n_div / seconds);
       }
@@ -248,15 +256,14 @@ namespace
     return simd ? batch : scalar;
   }
 
-  /// Peak double flop/s of one core: the best of 10 runs of ~10 ms.
+  /// Peak double flop/s of one core (thread CPU time): the best of 10 runs of ~10 ms.
   double measure_peak(const bool simd)
   {
-    using clock      = std::chrono::steady_clock;
     double best      = 0.0;
     const long calls = 10000;
     for (int run = 0; run < 10; ++run)
       {
-        const auto start = clock::now();
+        const double start = thread_cpu_seconds();
         if (simd)
           {
             Batch acc[n_chains];
@@ -274,7 +281,7 @@ namespace
               scalar_fma_rounds(acc, 0.999999, 1e-6);
             benchmark::DoNotOptimize(acc);
           }
-        const double seconds = std::chrono::duration<double>(clock::now() - start).count();
+        const double seconds = thread_cpu_seconds() - start;
         const double flop    = 2.0 * n_chains * n_inner * calls * (simd ? Batch::size : 1);
         best                 = std::max(best, flop / seconds);
       }
@@ -358,8 +365,10 @@ namespace
       benchmark::Counter(n_done * flops_each * 1e-9, benchmark::Counter::kIsRate);
     state.counters["of_peak"] =
       benchmark::Counter(n_done * flops_each / peak(simd), benchmark::Counter::kIsRate);
+    // glibc's scalar exp and log are table-driven, without a division: only xsimd's have one.
+    const double divisions = simd ? counts.divisions() : static_cast<double>(counts.div);
     state.counters["div_bound"] =
-      benchmark::Counter(n_done * counts.divisions() / div_peak(simd), benchmark::Counter::kIsRate);
+      benchmark::Counter(n_done * divisions / div_peak(simd), benchmark::Counter::kIsRate);
   }
 
   void BM_RhsScalar(benchmark::State &state, const std::string &name)
@@ -397,23 +406,27 @@ namespace
     set_counters(state, "rhs/s", static_cast<double>(state.iterations() * Batch::size), f, true);
   }
 
-  /// One fast step (default scheme and step) of 512 nodes stored structure of arrays.
-  void BM_FastStep(benchmark::State &state, const std::string &name)
+  /**
+   * One fast step (default scheme and step) of 512 nodes stored structure of arrays, state s of
+   * node i at s @p stride + i. A stride of 512 doubles (4 KiB) puts the 56 Shorten states of a
+   * node in one L1 set (cache-set conflicts on every load and store); 520 does not.
+   */
+  void BM_FastStep(benchmark::State &state, const std::string &name, const std::size_t stride)
   {
     const auto model              = make_cell_model(name);
     const auto y0                 = twitch_state(*model);
     constexpr std::size_t n_nodes = 512;
-    std::vector<double> states(y0.size() * n_nodes), i_app(n_nodes, 0.0);
+    std::vector<double> states(y0.size() * stride), i_app(n_nodes, 0.0);
     for (std::size_t s = 0; s < y0.size(); ++s)
       for (std::size_t i = 0; i < n_nodes; ++i)
-        states[s * n_nodes + i] = y0[s];
+        states[s * stride + i] = y0[s];
     const std::vector<double> fresh = states;
     const auto f                    = fast_step_counts(*model, y0);
     FastStepper stepper(*model);
     double t = 0.0;
     for (auto _ : state)
       {
-        stepper.step(*model, t, default_fast_dt, n_nodes, n_nodes, states.data(), i_app.data());
+        stepper.step(*model, t, default_fast_dt, n_nodes, stride, states.data(), i_app.data());
         benchmark::DoNotOptimize(states.data());
         t += default_fast_dt;
         if (t > 5.0) // stay inside a realistic range of states
@@ -488,7 +501,13 @@ int main(int argc, char **argv)
       benchmark::RegisterBenchmark(("RhsScalar/" + name).c_str(), BM_RhsScalar, name);
       benchmark::RegisterBenchmark(("RhsBatch/" + name).c_str(), BM_RhsBatch, name, false);
       benchmark::RegisterBenchmark(("RhsBatchCoef/" + name).c_str(), BM_RhsBatch, name, true);
-      benchmark::RegisterBenchmark(("FastStep512/" + name).c_str(), BM_FastStep, name);
+      benchmark::RegisterBenchmark(("FastStep512/" + name).c_str(), BM_FastStep, name, 520);
+      for (const std::size_t stride : {512, 640})
+        benchmark::RegisterBenchmark(
+          ("FastStep512/" + name + "/stride" + std::to_string(stride)).c_str(),
+          BM_FastStep,
+          name,
+          stride);
     }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
