@@ -7,6 +7,10 @@
  *
  *   build/bench/bench_cell_roofline --benchmark_counters_tabular=true
  *
+ * Counters: rhs/s or node-steps/s (per core), flop (per rhs or node-step), GFlop/s, of_peak and
+ * div_bound (fractions; the console prints them with the "/s" of a rate counter). The operation
+ * counts are printed first.
+ *
  * Flops are counted, not measured (the VM exposes no hardware counters): the rhs kernels are
  * instantiated with bench::CountedNumber (counting_number.h), which counts their operations
  * exactly; fast_step()'s own arithmetic around its two rhs calls is counted from
