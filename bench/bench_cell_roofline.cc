@@ -49,7 +49,8 @@ namespace
    * xsimd::batch<double> (avx512bw, g++ -O3 -march=native; objdump of a function returning
    * xsimd::exp(x): 40 instructions of which 18 FP add/sub/mul/div and 8 FMA for exp, 53 / 28 + 12
    * for expm1, 61 / 20 + 10 for log; FMA counted as 2 flops). The same counts are used for
-   * the scalar kernel (glibc's table-driven exp and log: not measured).
+   * the scalar kernel: glibc's __ieee754_exp_fma has 37 flops over all its paths (100
+   * instructions, about 35 executed per call), __ieee754_log_fma 62 (108, about 46), no division.
    */
   constexpr double flops_exp   = 26.0;
   constexpr double flops_expm1 = 40.0;
