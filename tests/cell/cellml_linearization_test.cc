@@ -12,6 +12,7 @@
 #include "cell/integrators.h"
 #include "cell/shorten_2007.h"
 #include "cell_test_support.h"
+#include "cellml_test_text.h"
 
 #include "approx.h"
 
@@ -344,4 +345,101 @@ TEST(CellmlLinearization, PartitionCacheGivesTheSameAnalysis)
   EXPECT_EQ(again.partition.chains, computed.partition.chains);
   EXPECT_EQ(again.max_diagonal, computed.max_diagonal);
   fs::remove_all(folder);
+}
+
+namespace
+{
+  /// <apply><OP/>ARGS</apply>
+  std::string node(const std::string &op, const std::string &arguments)
+  {
+    return "<apply><" + op + "/>" + arguments + "</apply>";
+  }
+  std::string ci(const std::string &name)
+  {
+    return "<ci>" + name + "</ci>";
+  }
+  std::string cn(const double value)
+  {
+    return "<cn cellml:units=\"dimensionless\">" + std::to_string(value) + "</cn>";
+  }
+  std::string rate(const std::string &state, const std::string &rhs)
+  {
+    return node("eq", node("diff", "<bvar><ci>t</ci></bvar>" + ci(state)) + rhs);
+  }
+
+  /**
+   * A model of known structure, written here (no reference data needed): a membrane V with a
+   * leak and a gate m (alpha(V) (1 - m) - beta m), a stiff exchange between a small compartment
+   * A and a large one B (dA/dt = k (B - A) / v_A, dB/dt = k (A - B) / v_B, k / v_A = 500/ms), and
+   * a slow nonlinear decay of C (dC/dt = -C^2).
+   */
+  std::string structure_model()
+  {
+    std::string variables = R"(<variable name="t" units="millisecond"/>)";
+    using Values          = std::vector<std::pair<std::string, double>>;
+    for (const auto &[name, value] :
+         Values{{"V", -80.0}, {"m", 0.05}, {"A", 1.0}, {"B", 0.5}, {"C", 1.0}})
+      variables += "<variable name=\"" + name + "\" units=\"dimensionless\" initial_value=\"" +
+                   std::to_string(value) + "\"/>";
+    for (const auto &[name, value] :
+         Values{{"C_m", 1.0}, {"g", 0.3}, {"E", -80.0}, {"k", 5.0}, {"v_A", 0.01}, {"v_B", 1.0}})
+      variables += "<variable name=\"" + name + "\" units=\"dimensionless\" initial_value=\"" +
+                   std::to_string(value) + "\"/>";
+    // alpha = 0.1 exp((V + 40) / 10), beta = 4 exp(-(V + 65) / 18)
+    const std::string alpha =
+      node("times", cn(0.1) + node("exp", node("divide", node("plus", ci("V") + cn(40)) + cn(10))));
+    const std::string beta =
+      node("times",
+           cn(4) +
+             node("exp", node("divide", node("minus", node("plus", ci("V") + cn(65))) + cn(18))));
+    const std::string math =
+      musculus::testing::math_open +
+      rate("V",
+           node("divide",
+                node("minus", node("times", ci("g") + node("minus", ci("V") + ci("E")))) +
+                  ci("C_m"))) +
+      rate("m",
+           node("minus",
+                node("times", alpha + node("minus", cn(1) + ci("m"))) +
+                  node("times", beta + ci("m")))) +
+      rate("A",
+           node("divide", node("times", ci("k") + node("minus", ci("B") + ci("A"))) + ci("v_A"))) +
+      rate("B",
+           node("divide", node("times", ci("k") + node("minus", ci("A") + ci("B"))) + ci("v_B"))) +
+      rate("C", node("minus", node("power", ci("C") + cn(2)))) + musculus::testing::math_close;
+    return musculus::testing::model_text(
+      R"(<units name="millisecond"><unit units="second" prefix="milli"/></units>
+<component name="cell">)" +
+      variables + math + "</component>");
+  }
+} // namespace
+
+// If this fails, the partition of a model of known structure is wrong: the stiff exchange A <-> B
+// must be a chain (whatever the volumes: J_AB J_BA = J_AA J_BB), the gate a Rush–Larsen state, the
+// membrane potential (affine here) and the slow nonlinear C explicit; and the coefficients must be
+// the derivatives (d f_m / d m = -(alpha + beta), the chain's tridiagonal entries).
+TEST(CellmlLinearization, PartitionOfAModelOfKnownStructure)
+{
+  const auto model = cell::cellml::read_cellml_string(structure_model(), "structure.cellml");
+  cellml::CellmlCellModelOptions options;
+  options.cache_partition = false;
+  const cellml::CellmlCellModel cell(model, options);
+  const auto &analysis = cell.partition_analysis();
+  const auto index     = [&](const std::string &name) { return cell.state_index(name); };
+  ASSERT_EQ(analysis.partition.chains.size(), 1u);
+  std::vector<unsigned int> chain = analysis.partition.chains[0];
+  std::sort(chain.begin(), chain.end());
+  EXPECT_EQ(chain, (std::vector<unsigned int>{index("A"), index("B")}));
+  EXPECT_TRUE(analysis.partition.rush_larsen[index("m")]);
+  EXPECT_FALSE(analysis.partition.rush_larsen[index("V")]);
+  EXPECT_FALSE(analysis.partition.rush_larsen[index("C")]);
+  EXPECT_FALSE(analysis.partition.rush_larsen[index("A")]);
+  EXPECT_NEAR(analysis.link_rate[0], 5.0 / std::sqrt(0.01 * 1.0), 1e-6);
+  EXPECT_EQ(analysis.analysed_time, cellml::PartitionOptions().analysis_time);
+  check_coefficients(cell);
+
+  const auto affine = cellml::affine_states(model);
+  EXPECT_TRUE(affine[index("V")]);
+  EXPECT_TRUE(affine[index("m")]);
+  EXPECT_FALSE(affine[index("C")]);
 }
