@@ -109,6 +109,37 @@ TEST(ActivationTransfer, RepresentativeSamplesAreTheRepresentativesMap)
                std::logic_error);
 }
 
+// The cable nodes' weights (cell_states.csv, doc/model.md section 11) make the weighted node sum of
+// a field its sum over the fibre points, per cable: fibre points' interpolation is linear. If not,
+// the per-type means weigh the MUs wrongly.
+TEST(ActivationTransfer, NodeWeightsGiveTheFibrePointSums)
+{
+  const double h     = 0.25;
+  const FibreSet set = two_elements(h);
+  const RepresentativeFibres r(set, 2, h);
+  const std::vector<unsigned int> n_nodes{r.n_cable_points(0), r.n_cable_points(1)};
+  const ActivationTransfer transfer(
+    set, ActivationTransfer::representative_samples(r, n_nodes), n_nodes, gauss_points(), 2);
+  const std::vector<std::vector<double>> w = transfer.cable_node_weights();
+  ASSERT_EQ(w.size(), 2u);
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      ASSERT_EQ(w[k].size(), n_nodes[k]);
+      std::vector<std::vector<double>> cables(2);
+      cables[k]                        = node_values(n_nodes[k], 0.7 + k);
+      cables[1 - k]                    = std::vector<double>(n_nodes[1 - k], 0.0);
+      const std::vector<double> values = transfer.to_fibre_points(cables);
+      double point_sum = 0, node_sum = 0, weight = 0;
+      for (const double v : values)
+        point_sum += v;
+      for (unsigned int i = 0; i < n_nodes[k]; ++i)
+        node_sum += w[k][i] * cables[k][i], weight += w[k][i];
+      EXPECT_NEAR(node_sum, point_sum, 1e-12 * (1 + std::abs(point_sum)));
+      // MU 0 has two fibres (41 + 33 points), MU 1 one (37).
+      EXPECT_NEAR(weight, k == 0 ? 74.0 : 37.0, 1e-12);
+    }
+}
+
 // Cables -> fibre points with every fibre its own cable: linear interpolation at the signed arc
 // length from the fibre's midpoint, bit for bit as before.
 TEST(ActivationTransfer, EveryFibreSamplesInterpolateAtTheSignedDistance)
