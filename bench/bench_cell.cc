@@ -8,6 +8,7 @@
  * The "rhs/s" and "node-steps/s" counters are per core; the SIMD/scalar ratio is
  * BM_ShortenRhsBatch rhs/s divided by BM_ShortenRhsScalar rhs/s.
  */
+#include "bench_support.h"
 #include "cell/cell_model.h"
 #include "cell/cell_model_factory.h"
 #include "cell/integrators.h"
@@ -19,16 +20,7 @@ using namespace musculus::cell;
 
 namespace
 {
-  /// A state in the middle of a twitch (1 ms after the pulse), so that no kernel branch is trivial.
-  std::vector<double> twitch_state(const CellModel &model_in)
-  {
-    auto model = model_in.clone();
-    model->set_own_stimulus(OwnStimulus::single);
-    CvodeIntegrator cvode;
-    std::vector<double> y = model->initial_state();
-    cvode.advance(*model, 0.0, 1.0, 0.0, y);
-    return y;
-  }
+  using musculus::bench::twitch_state;
 } // namespace
 
 static void BM_ShortenRhsScalar(benchmark::State &state)

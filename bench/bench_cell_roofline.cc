@@ -22,6 +22,7 @@
  * (counters of BM_PeakFma*); the fraction of peak of a kernel is its GFlop/s over the peak of the
  * same width (scalar rhs: scalar peak; batch rhs and fast step: Batch peak).
  */
+#include "bench_support.h"
 #include "counting_number.h"
 
 #include "cell/cell_model.h"
@@ -61,16 +62,7 @@ namespace
     return c.flops(flops_exp, flops_expm1, flops_log);
   }
 
-  /// A state in the middle of a twitch (1 ms after the pulse), so that no kernel branch is trivial.
-  std::vector<double> twitch_state(const CellModel &model_in)
-  {
-    auto model = model_in.clone();
-    model->set_own_stimulus(OwnStimulus::single);
-    CvodeIntegrator cvode;
-    std::vector<double> y = model->initial_state();
-    cvode.advance(*model, 0.0, 1.0, 0.0, y);
-    return y;
-  }
+  using musculus::bench::twitch_state;
 
   /**
    * The operations of one rhs of @p model at @p y (with the linearization coefficients or not). If

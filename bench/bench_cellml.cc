@@ -11,6 +11,7 @@
  * $MUSCULUS_CELLML_FILE, else the shared data's shorten_ocallaghan_davidson_soboleva_2007.cellml;
  * the compiled library comes from the cache (the first run compiles it, before any timing).
  */
+#include "bench_support.h"
 #include "cell/cell_model.h"
 #include "cell/cell_model_factory.h"
 #include "cell/cellml/cellml_cell_model.h"
@@ -62,16 +63,7 @@ namespace
     return backend == 0 ? "built-in" : backend == 1 ? "compiled" : "interpreter";
   }
 
-  /// A state in the middle of a twitch (1 ms after the pulse), so that no kernel branch is trivial.
-  std::vector<double> twitch_state(const CellModel &model_in)
-  {
-    auto model = model_in.clone();
-    model->set_own_stimulus(OwnStimulus::single);
-    CvodeIntegrator cvode;
-    std::vector<double> y = model->initial_state();
-    cvode.advance(*model, 0.0, 1.0, 0.0, y);
-    return y;
-  }
+  using musculus::bench::twitch_state;
 
   void rhs_batch(benchmark::State &state, const bool coefficients)
   {
