@@ -32,7 +32,7 @@ namespace musculus::app
       std::string output;
       std::string integrator = "cvode";
       std::string cellml_backend; ///< --cellml-backend; empty: default_cellml_backend()
-      double dt              = cell::default_fast_dt;
+      double dt = cell::default_fast_dt;
       std::vector<std::string> settings;
       double relaxation_time    = 0.0;
       bool steady_state         = false;

@@ -157,12 +157,12 @@ namespace musculus::coupling::setup
     // A sustained or intermittent protocol cut short by Coupling/End time would give a fatigue
     // index of a protocol the parameter file does not describe.
     if (r.drive && r.t_end < r.drive->protocol_end())
-      throw InputError("Coupling/End time = " + io::format_number(r.t_end, 6) +
-                       " ms ends the run before the drive's protocol, which ends at " +
-                       io::format_number(r.drive->protocol_end(), 6) +
-                       " ms; expected Coupling/End time >= " +
-                       io::format_number(r.drive->protocol_end(), 6) +
-                       " ms, or 0 (the drive's end), or a shorter protocol");
+      throw InputError(
+        "Coupling/End time = " + io::format_number(r.t_end, 6) +
+        " ms ends the run before the drive's protocol, which ends at " +
+        io::format_number(r.drive->protocol_end(), 6) +
+        " ms; expected Coupling/End time >= " + io::format_number(r.drive->protocol_end(), 6) +
+        " ms, or 0 (the drive's end), or a shorter protocol");
     return r;
   }
 
