@@ -2,6 +2,7 @@
 
 #include "cell/cellml/reader.h"
 #include "io/atomic_file.h"
+#include "io/checkpoint_archive.h"
 #include "io/input_error.h"
 #include "io/resources.h"
 #include "io/shell.h"
@@ -96,14 +97,11 @@ namespace musculus::cell::cellml
     /// FNV-1a, 64 bits, as 16 hex digits: a name for the cache, not a cryptographic hash.
     std::string hash(const std::string &text)
     {
-      std::uint64_t h = 14695981039346656037ull;
-      for (const unsigned char c : text)
-        {
-          h ^= c;
-          h *= 1099511628211ull;
-        }
       char buffer[17];
-      std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+      std::snprintf(buffer,
+                    sizeof buffer,
+                    "%016llx",
+                    static_cast<unsigned long long>(io::fnv1a_64(text)));
       return buffer;
     }
 
