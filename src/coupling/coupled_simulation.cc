@@ -187,11 +187,15 @@ namespace musculus::coupling
 
   std::vector<double> CoupledSimulation::Impl::cell_state_means() const
   {
-    // Per column its sum of weighted node values and (for the recruited MUs' means) of weights,
-    // exact (ExactSum), so that the means are the same bits on any number of processes; a last
-    // entry flags a value out of range on some process.
-    const std::size_t n = cell_state_columns.size();
-    std::vector<ExactSum::Accumulator> sums(2 * n + 1, 0);
+    // Per column its sum of weighted node values, and per type the sums of the weights of all its
+    // nodes and of its recruited MUs' nodes (the columns of a type share them), exact (ExactSum),
+    // so that the means are the same bits on any number of processes; a last entry flags a value
+    // out of range on some process.
+    const std::size_t n   = cell_state_columns.size();
+    const auto weight_sum = [n](const unsigned int type, const bool recruited) {
+      return n + 2 * type + (recruited ? 1 : 0);
+    };
+    std::vector<ExactSum::Accumulator> sums(n + 4 + 1, 0);
     try
       {
         const fiber::FibreGroup &group = cables.group;
@@ -202,6 +206,13 @@ namespace musculus::coupling
             const unsigned int type      = anatomy::type_code(mu_pool.motor_units[mu].type);
             const bool recruited         = fibre.n_applied_firings() > 0;
             const std::vector<double> &w = cell_state_weight[k];
+            for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
+              if (w[i] != 0)
+                {
+                  sums[weight_sum(type, false)] += ExactSum::term(w[i]);
+                  if (recruited)
+                    sums[weight_sum(type, true)] += ExactSum::term(w[i]);
+                }
             for (std::size_t c = 0; c < n; ++c)
               {
                 const CellStateColumn &column = cell_state_columns[c];
@@ -210,10 +221,7 @@ namespace musculus::coupling
                 const double *y = fibre.state(column.state);
                 for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
                   if (w[i] != 0)
-                    {
-                      sums[c] += ExactSum::term(w[i] * y[i]);
-                      sums[n + c] += ExactSum::term(w[i]);
-                    }
+                    sums[c] += ExactSum::term(w[i] * y[i]);
               }
           }
       }
@@ -228,13 +236,13 @@ namespace musculus::coupling
     std::vector<double> means(n);
     for (std::size_t c = 0; c < n; ++c)
       {
-        const CellStateColumn &column = cell_state_columns[c];
+        const CellStateColumn &column   = cell_state_columns[c];
+        const ExactSum::Accumulator all = sums[weight_sum(column.type, column.recruited_only)];
         if (!column.recruited_only)
           // The weights of a type sum to 1 (none of the type: NaN).
-          means[c] = sums[n + c] != 0 ? ExactSum::value(sums[c]) : std::nan("");
+          means[c] = all != 0 ? ExactSum::value(sums[c]) : std::nan("");
         else
-          means[c] = sums[n + c] != 0 ? ExactSum::value(sums[c]) / ExactSum::value(sums[n + c])
-                                      : std::nan("");
+          means[c] = all != 0 ? ExactSum::value(sums[c]) / ExactSum::value(all) : std::nan("");
       }
     return means;
   }
