@@ -30,6 +30,7 @@
 #include <iomanip>
 #include <iostream>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 namespace musculus::app
@@ -296,56 +297,100 @@ namespace musculus::app
       return length;
     }
 
+    /// A length of the force-length study whose solve failed, and why.
+    struct ForceLengthFailure
+    {
+      double stretch;
+      std::string message;
+    };
+
     /**
      * Force-length study: isometric passive (alpha = 0) and total (alpha = Activation) force at
      * each length; active = total - passive. With an activation time alpha rises over a quarter of
-     * it, is held, and falls again after the reading (the force-velocity relation holds the
-     * fibres). Rows: stretch, length, passive, total, active.
+     * it and is held (the force-velocity relation holds the fibres); the total force is read at
+     * its end. Rows: stretch, length, passive, total, active; a length whose solve fails is
+     * added to @p failures and its forces are NaN.
      */
-    std::vector<std::vector<double>> force_length_study(const Run &run)
+    std::vector<std::vector<double>> force_length_study(const Run &run,
+                                                        std::vector<ForceLengthFailure> &failures)
     {
       const auto &p = run.p;
-      // The study starts again from the reference state, with a solver of its own (the series
-      // leaves the muscle active).
-      mechanics::QuasiStaticSolver study(run.mesh, run.constants, run.settings, run.comm);
-      const double length = study_rest_length(run, study);
+      // Every length starts again from the reference state with a solver of its own, as a
+      // muscle is set to length passively and then stimulated: no length inherits the history
+      // of the one before (the series leaves the muscle active, and a muscle relaxed after a
+      // contraction is not back at its static equilibrium).
+      auto study          = std::make_unique<mechanics::QuasiStaticSolver>(run.mesh,
+                                                                  run.constants,
+                                                                  run.settings,
+                                                                  run.comm);
+      const double length = study_rest_length(run, *study);
       std::vector<std::vector<double>> rows;
       // The activation time in steps: a quarter to rise, the rest held (and a quarter to fall).
       const unsigned int n_active =
         static_cast<unsigned int>(std::lround(p.force_length_activation_ms / p.time_step_ms));
       const unsigned int n_ramp = std::max(1u, n_active / 4);
       const auto activate       = [&](const double from, const double to, const unsigned int n) {
-        study.set_time_step(p.time_step_ms * 1e-3);
+        study->set_time_step(p.time_step_ms * 1e-3);
         for (unsigned int k = 1; k <= n; ++k)
           {
             const double a = from + (to - from) * std::min(1.0, double(k) / n_ramp);
-            study.set_uniform_activation(mechanics::ActiveState{a});
-            study.solve();
+            study->set_uniform_activation(mechanics::ActiveState{a});
+            study->solve();
           }
-        study.set_time_step(0.0);
+        study->set_time_step(0.0);
       };
+      bool first = true;
       for (const double stretch : p.force_length_stretches)
         {
-          study.set_attachment_displacement((stretch - 1.0) * length);
-          study.set_uniform_activation(mechanics::ActiveState{0.0});
-          study.solve(); // passive: static
-          const double passive = study.attachment_forces()[0].along_line;
-          if (n_active == 0)
+          if (!first)
+            study = std::make_unique<mechanics::QuasiStaticSolver>(run.mesh,
+                                                                   run.constants,
+                                                                   run.settings,
+                                                                   run.comm);
+          first            = false;
+          const double nan = std::numeric_limits<double>::quiet_NaN();
+          double passive = nan, total = nan;
+          try
             {
-              study.set_uniform_activation(mechanics::ActiveState{p.alpha});
-              study.solve();
+              study->set_attachment_displacement((stretch - 1.0) * length);
+              study->set_uniform_activation(mechanics::ActiveState{0.0});
+              study->solve(); // passive: static
+              passive = study->attachment_forces()[0].along_line;
+              if (n_active == 0)
+                {
+                  study->set_uniform_activation(mechanics::ActiveState{p.alpha});
+                  study->solve();
+                }
+              else
+                activate(0.0, p.alpha, n_active);
+              total = study->attachment_forces()[0].along_line;
             }
-          else
-            activate(0.0, p.alpha, n_active);
-          const double total = study.attachment_forces()[0].along_line;
-          if (n_active > 0)
-            activate(p.alpha, 0.0, n_ramp);
+          catch (const SolverError &error)
+            {
+              // The other lengths are still worth having: this row is written with NaN where
+              // the solve failed, and the command exits 1 after writing the study.
+              failures.push_back({stretch, error.what()});
+            }
           rows.push_back({stretch, stretch * length, passive, total, total - passive});
           if (run.root)
             std::cout << "  force-length: stretch " << stretch << "  passive " << passive
-                      << " N  total " << total << " N" << std::endl;
+                      << " N  total " << total << " N"
+                      << (std::isnan(total) ? "  (did not converge)" : "") << std::endl;
         }
       return rows;
+    }
+
+    /// After the study is written: a SolverError naming every length that did not converge.
+    void report_force_length_failures(const std::vector<ForceLengthFailure> &failures)
+    {
+      if (failures.empty())
+        return;
+      std::ostringstream out;
+      out << "the force-length study did not converge at " << failures.size()
+          << " stretch(es); their rows of force_length.csv hold NaN:";
+      for (const auto &failure : failures)
+        out << "\n  stretch " << failure.stretch << ": " << failure.message;
+      throw SolverError(out.str());
     }
 
     /// force_length.csv (rank 0) and, unless --no-plot, its PNG by tools/plot_force_length.py.
@@ -401,7 +446,9 @@ namespace musculus::app
                     provenance(parameter_text(options.parameters), all.general.n_threads));
       if (p.force_length_stretches.empty())
         return;
-      write_force_length(run, force_length_study(run), options.no_plot);
+      std::vector<ForceLengthFailure> failures;
+      write_force_length(run, force_length_study(run, failures), options.no_plot);
+      report_force_length_failures(failures);
     }
   } // namespace
 

@@ -248,8 +248,8 @@ namespace musculus::mechanics
         Patterns::Double(0),
         "Force-length study: at each length alpha rises from 0 to Activation over the "
         "first quarter of this time (ms, in steps of Time step) and is held; the "
-        "active force is read at its end, then alpha falls back to 0 over the same "
-        "quarter. Time lets the force-velocity relation hold the fibres past "
+        "active force is read at its end. Every length starts from the reference "
+        "state. Time lets the force-velocity relation hold the fibres past "
         "lambda_opt (doc/mechanics.md); 0: one static solve per length (no rate).");
     }
   } // namespace

@@ -3,6 +3,8 @@
 #include "approx.h"
 #include "io/csv.h"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -112,6 +114,83 @@ TEST(MechanicsCommand, ForceLengthStudyWritesPassiveAndActiveForce)
   EXPECT_TRUE(approx(table.rows[0][total], 25.0, 0, 1e-8));
   EXPECT_GT(table.rows[1][passive], 0.05);
   EXPECT_GT(table.rows[1][total], table.rows[1][passive] + 1.0);
+}
+
+/*
+ * A length whose solve fails (the block compressed to 0.3 of its length, activated) must not lose
+ * the others: its row holds NaN, the lengths after it are still solved, each from the reference
+ * state (1.05 gives the same row as in a study of 1.05 alone), and the command exits 1 naming the
+ * stretch. If this fails, the study stops at the first failure, carries one length's state into the
+ * next, or reports success.
+ */
+TEST(MechanicsCommand, ForceLengthStudyKeepsTheLengthsThatConverge)
+{
+  const std::string dir   = output_dir("force-length-failure"),
+                    alone = output_dir("force-length-1.05");
+  const std::string args  = program() + " mechanics" + block +
+                           " -p 'Mechanics/Block elements=2,1,1'" +
+                           " -p 'Mechanics/Force-length activation time=8' --no-plot";
+  std::string out;
+  ASSERT_EQ(run_command(args + " -p 'Mechanics/Force-length stretches=1,0.3,1.05' --output-dir " +
+                          dir,
+                        &out),
+            1)
+    << out;
+  EXPECT_NE(out.find("did not converge at 1 stretch(es)"), std::string::npos) << out;
+  EXPECT_NE(out.find("stretch 0.3:"), std::string::npos) << out;
+  ASSERT_EQ(run_command(args + " -p 'Mechanics/Force-length stretches=1.05' --output-dir " + alone,
+                        &out),
+            0)
+    << out;
+  const std::vector<std::string> columns = {"stretch", "passive_force_N", "total_force_N"};
+  const auto table = musculus::io::read_csv(dir + "/force_length.csv", columns);
+  const auto one   = musculus::io::read_csv(alone + "/force_length.csv", columns);
+  ASSERT_EQ(table.rows.size(), 3u);
+  ASSERT_EQ(one.rows.size(), 1u);
+  const std::size_t total = table.column("total_force_N");
+  EXPECT_TRUE(approx(table.rows[0][total], 25.0, 0, 1e-8));
+  EXPECT_TRUE(std::isnan(table.rows[1][total]));
+  EXPECT_EQ(table.rows[2], one.rows[0]);
+}
+
+/*
+ * The Visible Human TA with the rigid insertion (scenarios/ta-force-length.prm, three of its
+ * lengths): the active force has a muscle's shape, rising from 0.97 to 0.99 of the rest length and
+ * falling beyond it (1.03), and the passive force rises with length from a push below the rest
+ * length to a pull above it. The values are those of doc/mechanics.md to 1 %. If this fails, the
+ * insertion, the aponeurosis that moves with it, the study's activation or the force-length
+ * relation of the fibres on the real architecture is wrong.
+ */
+TEST(MechanicsCommand, TaForceLengthHasAMusclesShape)
+{
+  const std::string dir = output_dir("ta-force-length");
+  std::string out;
+  ASSERT_EQ(run_command(program() + " mechanics " + std::string(MUSCULUS_SOURCE_DIR) +
+                          "/scenarios/ta-force-length.prm" +
+                          " -p 'Mechanics/Force-length stretches=0.97,0.99,1.03' --no-plot" +
+                          " --output-dir " + dir,
+                        &out),
+            0)
+    << out;
+  const auto table = musculus::io::read_csv(dir + "/force_length.csv",
+                                            {"stretch", "passive_force_N", "active_force_N"});
+  ASSERT_EQ(table.rows.size(), 3u);
+  const std::size_t passive = table.column("passive_force_N"),
+                    active  = table.column("active_force_N");
+  std::printf("TA force-length (rigid insertion): active %.1f, %.1f, %.1f N; passive %.2f, %.2f, "
+              "%.2f N at 0.97, 0.99, 1.03\n",
+              table.rows[0][active],
+              table.rows[1][active],
+              table.rows[2][active],
+              table.rows[0][passive],
+              table.rows[1][passive],
+              table.rows[2][passive]);
+  EXPECT_LT(table.rows[0][active], 0.9 * table.rows[1][active]);
+  EXPECT_LT(table.rows[2][active], 0.7 * table.rows[1][active]);
+  EXPECT_LT(table.rows[0][passive], table.rows[1][passive]);
+  EXPECT_LT(table.rows[1][passive], 0.0);
+  EXPECT_GT(table.rows[2][passive], 0.0);
+  EXPECT_TRUE(approx(table.rows[1][active], 882.3, 0, 0.01));
 }
 
 // If this fails, the distributed solve (mesh partition, ghost values, MUMPS, reaction sums over
