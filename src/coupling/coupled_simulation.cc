@@ -22,6 +22,7 @@
 
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -153,7 +154,8 @@ namespace musculus::coupling
           cell_state_columns.push_back({type, s, recruited});
           names.push_back(std::string(type_names[type]) + "_" + info[s].name + suffix);
         };
-        int A_2 = -1;
+        int &A_2 = A2_state[type];
+        A_2      = -1;
         for (const std::string name : {"A_1", "A_2", "K_t", "P", "P_SR", "P_C_SR"})
           for (unsigned int s = 0; s < info.size(); ++s)
             if (info[s].name == name)
@@ -168,34 +170,62 @@ namespace musculus::coupling
       }
     record.set_cell_state_columns(names);
 
+    // motor_unit_states.csv: per MU (1-based, as firings.csv) whose type has A_2, its mean A_2;
+    // the column names carry the type (mu1_slow_A_2, ...). No column (Hodgkin-Huxley): no file.
+    const unsigned int n_mu = mu_pool.motor_units.size();
+    std::vector<std::string> mu_names;
+    motor_unit_column.assign(n_mu, -1);
+    for (unsigned int mu = 0; mu < n_mu; ++mu)
+      {
+        const unsigned int type = anatomy::type_code(mu_pool.motor_units[mu].type);
+        if (A2_state[type] < 0)
+          continue;
+        motor_unit_column[mu] = static_cast<int>(mu_names.size());
+        mu_names.push_back("mu" + std::to_string(mu + 1) + "_" + type_names[type] + "_A_2");
+      }
+    record.set_motor_unit_columns(mu_names);
+
     // Each cable node weighs the fibre points it stands for (the fibres an MU's representative
     // cable carries, doc/model.md section 5), so that a mean is the one over the muscle's fibre
     // points of the type, as the homogenization sees them. The weights over the type's number of
     // fibre points (the same count on every process) keep the terms of the exact sums below 1.
+    // The same weights over the MU's number of fibre points make the per-MU means.
     std::array<double, 2> n_points{{0, 0}};
+    std::vector<double> n_mu_points(n_mu, 0);
     for (const anatomy::Fibre &f : fibres.fibres)
-      n_points[anatomy::type_code(mu_pool.motor_units[f.motor_unit].type)] += f.points.size();
+      {
+        n_points[anatomy::type_code(mu_pool.motor_units[f.motor_unit].type)] += f.points.size();
+        n_mu_points[f.motor_unit] += f.points.size();
+      }
     cell_state_weight = transfer->cable_node_weights();
+    motor_unit_weight = cell_state_weight;
     for (unsigned int k = 0; k < cell_state_weight.size(); ++k)
       {
         const unsigned int mu   = cables.cable_mu[cables.layout.local_cables[k]];
         const unsigned int type = anatomy::type_code(mu_pool.motor_units[mu].type);
         for (double &w : cell_state_weight[k])
           w /= n_points[type];
+        for (double &w : motor_unit_weight[k])
+          w = n_mu_points[mu] > 0 ? w / n_mu_points[mu] : 0; // no fibre point: its mean is NaN
       }
   }
 
-  std::vector<double> CoupledSimulation::Impl::cell_state_means() const
+  CoupledSimulation::Impl::CellStateMeans CoupledSimulation::Impl::cell_state_means() const
   {
-    // Per column its sum of weighted node values, and per type the sums of the weights of all its
-    // nodes and of its recruited MUs' nodes (the columns of a type share them), exact (ExactSum),
-    // so that the means are the same bits on any number of processes; a last entry flags a value
-    // out of range on some process.
+    // Per column its sum of weighted node values, per type the sums of the weights of all its
+    // nodes and of its recruited MUs' nodes (the columns of a type share them), and per MU of
+    // motor_unit_states.csv the sums of its weighted A_2 and of its weights, exact (ExactSum), so
+    // that the means are the same bits on any number of processes; a last entry flags a value out
+    // of range on some process.
     const std::size_t n   = cell_state_columns.size();
     const auto weight_sum = [n](const unsigned int type, const bool recruited) {
       return n + 2 * type + (recruited ? 1 : 0);
     };
-    std::vector<ExactSum::Accumulator> sums(n + 4 + 1, 0);
+    const std::size_t n_mu_columns = std::count_if(motor_unit_column.begin(),
+                                                   motor_unit_column.end(),
+                                                   [](int c) { return c >= 0; });
+    const auto mu_sum              = [n](const std::size_t column) { return n + 4 + 2 * column; };
+    std::vector<ExactSum::Accumulator> sums(n + 4 + 2 * n_mu_columns + 1, 0);
     try
       {
         const fiber::FibreGroup &group = cables.group;
@@ -223,6 +253,17 @@ namespace musculus::coupling
                   if (w[i] != 0)
                     sums[c] += ExactSum::term(w[i] * y[i]);
               }
+            if (const int c = motor_unit_column[mu]; c >= 0)
+              {
+                const std::vector<double> &v = motor_unit_weight[k];
+                const double *A_2            = fibre.state(A2_state[type]);
+                for (unsigned int i = 0; i < fibre.n_nodes(); ++i)
+                  if (v[i] != 0)
+                    {
+                      sums[mu_sum(c)] += ExactSum::term(v[i] * A_2[i]);
+                      sums[mu_sum(c) + 1] += ExactSum::term(v[i]);
+                    }
+              }
           }
       }
     catch (const SolverError &)
@@ -233,16 +274,26 @@ namespace musculus::coupling
     if (sums.back() != 0)
       throw SolverError("cell_states.csv: a cell state outside |v| < 16384 (a fibre's state is "
                         "not a number or diverged)");
-    std::vector<double> means(n);
+    CellStateMeans means;
+    means.per_type.resize(n);
     for (std::size_t c = 0; c < n; ++c)
       {
         const CellStateColumn &column   = cell_state_columns[c];
         const ExactSum::Accumulator all = sums[weight_sum(column.type, column.recruited_only)];
         if (!column.recruited_only)
           // The weights of a type sum to 1 (none of the type: NaN).
-          means[c] = all != 0 ? ExactSum::value(sums[c]) : std::nan("");
+          means.per_type[c] = all != 0 ? ExactSum::value(sums[c]) : std::nan("");
         else
-          means[c] = all != 0 ? ExactSum::value(sums[c]) / ExactSum::value(all) : std::nan("");
+          means.per_type[c] =
+            all != 0 ? ExactSum::value(sums[c]) / ExactSum::value(all) : std::nan("");
+      }
+    // An MU's weights sum to 1 but for the rounding of the terms: the mean is over their sum.
+    means.per_motor_unit.resize(n_mu_columns);
+    for (std::size_t c = 0; c < n_mu_columns; ++c)
+      {
+        const ExactSum::Accumulator all = sums[mu_sum(c) + 1];
+        means.per_motor_unit[c] =
+          all != 0 ? ExactSum::value(sums[mu_sum(c)]) / ExactSum::value(all) : std::nan("");
       }
     return means;
   }
@@ -333,11 +384,12 @@ namespace musculus::coupling
 
   void CoupledSimulation::Impl::write_force_row()
   {
-    const std::vector<double> means = cell_state_means();
+    const CellStateMeans means = cell_state_means();
     if (root())
       {
         record.write_force_row({t, force, rest_force, drive ? drive->value(t) : std::nan("")});
-        record.write_cell_state_row(t, means);
+        record.write_cell_state_row(t, means.per_type);
+        record.write_motor_unit_row(t, means.per_motor_unit);
       }
   }
 

@@ -77,9 +77,9 @@ namespace musculus::coupling
    * coupling is the one place A_2 is normalized.
    *
    * Outputs (output_dir): force.csv, cell_states.csv (per type, the mean cell states carrying
-   * activation and fatigue), firings.csv, mechanics.pvd + mechanics_NNNN.pvtu/.vtu,
-   * fibres.pvd + fibres_NNNN.vtp, a2_max.json (cache), checkpoint.bin, summary.json, run.png.
-   * Where each stage lives: src/coupling/README.md.
+   * activation and fatigue), motor_unit_states.csv (per MU, its mean A_2), firings.csv,
+   * mechanics.pvd + mechanics_NNNN.pvtu/.vtu, fibres.pvd + fibres_NNNN.vtp, a2_max.json (cache),
+   * checkpoint.bin, summary.json, run.png. Where each stage lives: src/coupling/README.md.
    *
    * Owns everything it builds. Serial in the fibres' sense (threads); the mechanics may be
    * distributed.

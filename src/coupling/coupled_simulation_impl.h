@@ -68,12 +68,19 @@ namespace musculus::coupling
     // The stages of run().
     void begin_run();
     recruitment::Firings deliver_firings(double t_next);
-    /// A force.csv row and a cell_states.csv row of time t (collective: the means are reduced).
+    /// A force.csv row and the cell_states.csv and motor_unit_states.csv rows of time t
+    /// (collective: the means are reduced).
     void write_force_row();
-    /// The columns of cell_states.csv and the cable nodes' weights in the per-type means.
+    /// The columns of cell_states.csv and motor_unit_states.csv and the cable nodes' weights in
+    /// the per-type and per-MU means.
     void setup_cell_states();
-    /// The values of a cell_states.csv row (after t), on every process. Collective.
-    std::vector<double> cell_state_means() const;
+    /// The values of a cell_states.csv row and of a motor_unit_states.csv row (after t).
+    struct CellStateMeans
+    {
+      std::vector<double> per_type, per_motor_unit;
+    };
+    /// The means of the current state, on every process. Collective.
+    CellStateMeans cell_state_means() const;
     void write_paraview();
     /// The fibres of the .vtp files (Output/Fibre every) and their points' fibre-point indices.
     void select_written_fibres();
@@ -119,6 +126,13 @@ namespace musculus::coupling
     /// Per local cable and node: its fibre points (ActivationTransfer::cable_node_weights()) over
     /// the number of fibre points of its type.
     std::vector<std::vector<double>> cell_state_weight;
+    /// Per MU: its column in motor_unit_states.csv, the mean A_2 over its fibre points (-1: its
+    /// type's cell model has no A_2).
+    std::vector<int> motor_unit_column;
+    /// Per type: the index of A_2 among its cell model's states (-1: none).
+    std::array<int, 2> A2_state{{-1, -1}};
+    /// Per local cable and node: its fibre points over the number of fibre points of its MU.
+    std::vector<std::vector<double>> motor_unit_weight;
 
     double t = 0, t_end = 0, dt = 1;
     unsigned long step = 0;

@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <stdexcept>
@@ -110,21 +111,63 @@ namespace musculus::coupling
 
   void RunRecord::set_cell_state_columns(std::vector<std::string> names)
   {
-    cell_state_columns = std::move(names);
+    cell_states.columns = std::move(names);
+  }
+
+  void RunRecord::set_motor_unit_columns(std::vector<std::string> names)
+  {
+    motor_unit_states.columns = std::move(names);
+  }
+
+  void RunRecord::StateTable::start(const std::string &dir)
+  {
+    if (columns.empty())
+      return;
+    {
+      std::ofstream f(dir + "/" + name, std::ios::trunc);
+      f << "t_ms";
+      for (const std::string &column : columns)
+        f << ',' << column;
+      f << '\n';
+    }
+    open_append(file, dir + "/" + name);
+  }
+
+  void RunRecord::StateTable::resume(const std::string &dir, const std::size_t n_rows)
+  {
+    if (columns.empty())
+      return;
+    if (!required && !std::filesystem::exists(dir + "/" + name))
+      {
+        // A run begun before the file existed: the rows of its start cannot be made up.
+        std::cerr << "musculus run: warning: " << dir << "/" << name
+                  << " is missing (the run was begun by an older musculus); the resumed run does "
+                     "not write it"
+                  << std::endl;
+        columns.clear();
+        return;
+      }
+    truncate_rows(dir + "/" + name, n_rows);
+    open_append(file, dir + "/" + name);
+  }
+
+  void RunRecord::StateTable::write(const double t, const std::vector<double> &values)
+  {
+    if (!file.is_open())
+      return;
+    if (values.size() != columns.size())
+      throw std::logic_error(name + ": " + std::to_string(values.size()) + " values for " +
+                             std::to_string(columns.size()) + " columns");
+    file << io::format_shortest(t);
+    for (const double v : values)
+      file << ',' << io::format_shortest(v);
+    file << '\n' << std::flush;
   }
 
   void RunRecord::start()
   {
-    if (!cell_state_columns.empty())
-      {
-        std::ofstream f(dir + "/cell_states.csv", std::ios::trunc);
-        f << "t_ms";
-        for (const std::string &name : cell_state_columns)
-          f << ',' << name;
-        f << '\n';
-        f.close();
-        open_append(cell_states_file, dir + "/cell_states.csv");
-      }
+    cell_states.start(dir);
+    motor_unit_states.start(dir);
     {
       std::ofstream f(dir + "/force.csv", std::ios::trunc);
       for (std::size_t i = 0; i < std::size(force_columns); ++i)
@@ -141,11 +184,8 @@ namespace musculus::coupling
   {
     truncate_rows(dir + "/force.csv", force_rows.size());
     truncate_rows(dir + "/firings.csv", n_firings);
-    if (!cell_state_columns.empty())
-      {
-        truncate_rows(dir + "/cell_states.csv", force_rows.size());
-        open_append(cell_states_file, dir + "/cell_states.csv");
-      }
+    cell_states.resume(dir, force_rows.size());
+    motor_unit_states.resume(dir, force_rows.size());
     open_append(force_file, dir + "/force.csv");
     open_append(firings_file, dir + "/firings.csv");
   }
@@ -154,7 +194,8 @@ namespace musculus::coupling
   {
     force_file.close();
     firings_file.close();
-    cell_states_file.close();
+    cell_states.file.close();
+    motor_unit_states.file.close();
   }
 
   std::size_t RunRecord::write_firings(const std::vector<std::vector<double>> &firings)
@@ -184,13 +225,12 @@ namespace musculus::coupling
 
   void RunRecord::write_cell_state_row(const double t, const std::vector<double> &values)
   {
-    if (values.size() != cell_state_columns.size())
-      throw std::logic_error("cell_states.csv: " + std::to_string(values.size()) + " values for " +
-                             std::to_string(cell_state_columns.size()) + " columns");
-    cell_states_file << io::format_shortest(t);
-    for (const double v : values)
-      cell_states_file << ',' << io::format_shortest(v);
-    cell_states_file << '\n' << std::flush;
+    cell_states.write(t, values);
+  }
+
+  void RunRecord::write_motor_unit_row(const double t, const std::vector<double> &values)
+  {
+    motor_unit_states.write(t, values);
   }
 
   void RunRecord::write_paraview(const double t,

@@ -36,9 +36,10 @@ namespace musculus::coupling
 
   /**
    * The record of a coupled run in its output directory (doc/model.md section 11): force.csv (its
-   * columns, name and value, in one table: force_columns() in run_record.cc), firings.csv, the
-   * ParaView series (mechanics.pvd, fibres.pvd), summary.json and the figure. It keeps every force
-   * row written (for the summary's statistics) and its own bookkeeping, which the checkpoint saves.
+   * columns, name and value, in one table: force_columns() in run_record.cc), cell_states.csv and
+   * motor_unit_states.csv (with the force rows), firings.csv, the ParaView series (mechanics.pvd,
+   * fibres.pvd), summary.json and the figure. It keeps every force row written (for the summary's
+   * statistics) and its own bookkeeping, which the checkpoint saves.
    */
   class RunRecord
   {
@@ -53,15 +54,22 @@ namespace musculus::coupling
      * resume(); none: no cell_states.csv.
      */
     void set_cell_state_columns(std::vector<std::string> names);
-    /// A fresh run: force.csv, firings.csv and cell_states.csv with their header lines, opened for
-    /// the rows.
+    /**
+     * The columns of motor_unit_states.csv after t_ms (per MU its mean A_2, doc/model.md section
+     * 11), set before start() or resume(); none: no motor_unit_states.csv.
+     */
+    void set_motor_unit_columns(std::vector<std::string> names);
+    /// A fresh run: force.csv, firings.csv, cell_states.csv and motor_unit_states.csv with their
+    /// header lines, opened for the rows.
     void start();
     /**
      * --resume: force.csv and firings.csv cut back to the rows of the checkpoint, cell_states.csv
-     * to as many rows as force.csv (one each per Output/Force interval), then appended.
+     * and motor_unit_states.csv to as many rows as force.csv (one each per Output/Force interval),
+     * then appended. A run begun by a musculus without motor_unit_states.csv continues without it
+     * (a warning).
      */
     void resume();
-    /// Closes force.csv, firings.csv and cell_states.csv.
+    /// Closes force.csv, firings.csv, cell_states.csv and motor_unit_states.csv.
     void close();
 
     /// One row per firing (time, 1-based MU), sorted by time; returns the number of rows.
@@ -69,6 +77,8 @@ namespace musculus::coupling
     void write_force_row(const ForceSample &sample);
     /// One cell_states.csv row: @p t and the values of the columns set.
     void write_cell_state_row(double t, const std::vector<double> &values);
+    /// One motor_unit_states.csv row: @p t and the values of the columns set (none: nothing).
+    void write_motor_unit_row(double t, const std::vector<double> &values);
 
     /**
      * The ParaView files of time @p t: the solver's mesh and, with @p fibres, the fibres as
@@ -102,7 +112,21 @@ namespace musculus::coupling
     unsigned long n_firings = 0;
     std::vector<std::pair<double, std::string>> pvd_mechanics, pvd_fibres;
     unsigned int n_paraview = 0;
-    std::vector<std::string> cell_state_columns;
-    std::ofstream force_file, firings_file, cell_states_file;
+    std::ofstream force_file, firings_file;
+
+    /// A table written with the force rows: t_ms and its columns, one row per force row.
+    struct StateTable
+    {
+      std::string name;                 ///< the file's name in the output directory
+      bool required;                    ///< --resume without the file: an error (else: not written)
+      std::vector<std::string> columns; ///< none: no file
+      std::ofstream file;
+
+      void start(const std::string &dir);
+      void resume(const std::string &dir, std::size_t n_rows);
+      void write(double t, const std::vector<double> &values);
+    };
+    StateTable cell_states{"cell_states.csv", true, {}, {}};
+    StateTable motor_unit_states{"motor_unit_states.csv", false, {}, {}};
   };
 } // namespace musculus::coupling

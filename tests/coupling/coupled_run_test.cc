@@ -8,11 +8,15 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace
 {
@@ -154,8 +158,168 @@ namespace
     EXPECT_GT(fast_peak, 2 * rows[0][10]) << "the drive activates the fast fibres";
   }
 
+  /// A CSV file with a header line: its column names and its rows ("nan" read as NaN).
+  struct Table
+  {
+    std::vector<std::string> columns;
+    std::vector<std::vector<double>> rows;
+
+    std::size_t column(const std::string &name) const
+    {
+      const auto it = std::find(columns.begin(), columns.end(), name);
+      if (it == columns.end())
+        throw std::runtime_error("no column " + name);
+      return it - columns.begin();
+    }
+  };
+
+  Table read_table(const std::string &filename)
+  {
+    std::ifstream in(filename);
+    Table table;
+    std::string line;
+    std::getline(in, line);
+    std::istringstream header(line);
+    for (std::string name; std::getline(header, name, ',');)
+      table.columns.push_back(name);
+    while (std::getline(in, line))
+      {
+        std::vector<double> row;
+        std::istringstream fields(line);
+        for (std::string x; std::getline(fields, x, ',');)
+          row.push_back(x == "nan" ? std::nan("") : std::stod(x));
+        table.rows.push_back(row);
+      }
+    return table;
+  }
+
+  // motor_unit_states.csv (doc/model.md section 11): one row per force row, per MU (1-based, named
+  // with its type) the mean A_2 over its fibre points. An MU rests at its rest A_2 until it first
+  // fires and rises after; a type's mean over all its MUs and over its recruited ones lies between
+  // their per-MU means; a type of one MU has that MU's mean (the quick scenario's fast MU 5: the
+  // same node weights, normalised per MU and per type). If not, the columns, the node weights or
+  // the MUs' numbering are wrong.
+  TEST(CoupledRun, MotorUnitStatesPerMotorUnit)
+  {
+    const std::string dir = quick_run();
+    const Table mu        = read_table(dir + "/motor_unit_states.csv"),
+                cs        = read_table(dir + "/cell_states.csv");
+    const ForceTable f    = read_force(dir + "/force.csv");
+    ASSERT_EQ(
+      mu.columns,
+      (std::vector<std::string>{
+        "t_ms", "mu1_slow_A_2", "mu2_slow_A_2", "mu3_slow_A_2", "mu4_slow_A_2", "mu5_fast_A_2"}));
+    ASSERT_EQ(mu.rows.size(), f.t.size());
+    const unsigned int n_mu = mu.columns.size() - 1;
+    // Each MU's first firing (firings.csv: 1-based MUs).
+    std::vector<double> first(n_mu, std::numeric_limits<double>::infinity());
+    {
+      std::ifstream in(dir + "/firings.csv");
+      std::string line;
+      std::getline(in, line);
+      while (std::getline(in, line))
+        {
+          const double tf        = std::stod(line.substr(0, line.find(',')));
+          const unsigned int mu1 = std::stoul(line.substr(line.find(',') + 1));
+          ASSERT_TRUE(mu1 >= 1 && mu1 <= n_mu) << line;
+          first[mu1 - 1] = std::min(first[mu1 - 1], tf);
+        }
+    }
+    std::vector<std::string> type(n_mu);
+    for (unsigned int k = 0; k < n_mu; ++k)
+      type[k] = mu.columns[k + 1].substr(mu.columns[k + 1].find('_') + 1, 4);
+    for (unsigned int k = 0; k < n_mu; ++k)
+      {
+        ASSERT_TRUE(std::isfinite(first[k])) << "the quick drive recruits every MU";
+        const double rest = mu.rows[0][k + 1];
+        double peak       = 0;
+        for (std::size_t r = 0; r < mu.rows.size(); ++r)
+          {
+            ASSERT_EQ(mu.rows[r][0], f.t[r]);
+            const double A_2 = mu.rows[r][k + 1];
+            ASSERT_TRUE(std::isfinite(A_2)) << mu.columns[k + 1] << ", t = " << f.t[r];
+            // Measured: at most 2e-5 of rest A_2 before the first firing (the rest state's own
+            // drift), 3.8 to 6.5 times rest at the peak.
+            if (f.t[r] < first[k])
+              {
+                EXPECT_TRUE(approx(A_2, rest, 0, 1e-3)) << mu.columns[k + 1] << ", t = " << f.t[r];
+              }
+            peak = std::max(peak, A_2);
+          }
+        EXPECT_GT(peak, 2 * rest) << mu.columns[k + 1] << " does not rise after its firings";
+      }
+    unsigned int n_single = 0;
+    for (const std::string ty : {"slow", "fast"})
+      {
+        std::vector<unsigned int> of_type;
+        for (unsigned int k = 0; k < n_mu; ++k)
+          if (type[k] == ty)
+            of_type.push_back(k);
+        ASSERT_FALSE(of_type.empty()) << ty;
+        const std::size_t all       = cs.column(ty + "_A_2"),
+                          recruited = cs.column(ty + "_A_2_recruited");
+        for (std::size_t r = 0; r < mu.rows.size(); ++r)
+          {
+            // The exact sums round each term to 2^-48: the means agree within 1e-12 absolute.
+            const double eps = 1e-11;
+            double lo = INFINITY, hi = -INFINITY, lo_r = INFINITY, hi_r = -INFINITY;
+            bool first_now = false;
+            for (const unsigned int k : of_type)
+              {
+                const double A_2 = mu.rows[r][k + 1];
+                lo = std::min(lo, A_2), hi = std::max(hi, A_2);
+                if (first[k] < f.t[r])
+                  lo_r = std::min(lo_r, A_2), hi_r = std::max(hi_r, A_2);
+                first_now |= first[k] == f.t[r];
+              }
+            const double T = cs.rows[r][all], R = cs.rows[r][recruited];
+            EXPECT_TRUE(T >= lo - eps && T <= hi + eps) << ty << ", t = " << f.t[r];
+            if (of_type.size() == 1)
+              {
+                EXPECT_TRUE(approx(mu.rows[r][of_type[0] + 1], T, eps, 1e-11))
+                  << ty << ", t = " << f.t[r];
+              }
+            // A first firing at the row's time counts as recruited once the fibre's own time (its
+            // sum of steps) reaches it: either way.
+            if (first_now)
+              continue;
+            if (std::isnan(R))
+              {
+                EXPECT_EQ(lo_r, INFINITY) << ty << ", t = " << f.t[r] << ": an MU has fired";
+              }
+            else
+              {
+                EXPECT_TRUE(R >= lo_r - eps && R <= hi_r + eps) << ty << ", t = " << f.t[r];
+              }
+          }
+        n_single += of_type.size() == 1;
+      }
+    EXPECT_EQ(n_single, 1u) << "the quick scenario has one fast MU";
+  }
+
+  // A run begun by a musculus that did not write motor_unit_states.csv resumes without it (a
+  // warning) and completes its other outputs: the long runs of a study outlive an upgrade.
+  TEST(CoupledRun, ResumeWithoutMotorUnitStates)
+  {
+    const std::string dir = scratch_dir("resume-old");
+    std::string out;
+    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                            " -q --no-plot --stop-at 3 -o " + dir,
+                          &out),
+              0)
+      << out;
+    ASSERT_TRUE(std::filesystem::remove(dir + "/motor_unit_states.csv"));
+    ASSERT_EQ(run_command(program() + " run -q --no-plot --stop-at 6 --resume " + dir, &out), 0)
+      << out;
+    EXPECT_NE(out.find("motor_unit_states.csv is missing"), std::string::npos) << out;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/motor_unit_states.csv"));
+    EXPECT_EQ(count_lines(dir + "/cell_states.csv"), count_lines(dir + "/force.csv"));
+    EXPECT_EQ(count_lines(dir + "/force.csv"), 8u) << "a header, t = 0 and the steps to 6 ms";
+  }
+
   // A stopped run of an intermittent drive (3 cycles of 15 ms on, 10 ms off) resumes and ends with
-  // the uninterrupted run's force.csv, cell_states.csv and firings.csv, bit for bit: stopped at its
+  // the uninterrupted run's force.csv, cell_states.csv, motor_unit_states.csv and firings.csv, bit
+  // for bit: stopped at its
   // first checkpoint (25 ms), continued to 45 ms and then sent back to the 25 ms checkpoint (as a
   // run killed at 45 ms: rows past its last checkpoint), resumed to the end. If not, some state of
   // the drive, the fibres or the outputs' bookkeeping is not in the checkpoint.
@@ -181,7 +345,8 @@ namespace
     ASSERT_EQ(run_command(program() + " run -q --no-plot --resume " + dir, &out), 0) << out;
     const nlohmann::json s = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
     EXPECT_TRUE(s["completed"].get<bool>());
-    for (const char *name : {"force.csv", "cell_states.csv", "firings.csv"})
+    for (const char *name :
+         {"force.csv", "cell_states.csv", "motor_unit_states.csv", "firings.csv"})
       {
         const std::string a = file_text(full + "/" + name), b = file_text(dir + "/" + name);
         EXPECT_FALSE(a.empty()) << name;

@@ -1,8 +1,9 @@
 #!/bin/bash
 # The coupled run under MPI (doc/model.md section 10): the fibres spread over 1, 2 and 3 processes, each
-# with 1 and 2 threads, give the one-process force.csv, cell_states.csv, firings.csv and fibre output bit for bit;
-# process 0 alone writes and talks; the fibre output thinned; a checkpoint resumes on its own process count only; more
-# processes than cables and a write failing on one process stop every process with one message.
+# with 1 and 2 threads, give the one-process force.csv, cell_states.csv, motor_unit_states.csv, firings.csv and fibre
+# output bit for bit; process 0 alone writes and talks; the fibre output thinned; a checkpoint resumes on its own
+# process count only; more processes than cables and a write failing on one process stop every process with one
+# message.
 # Usage: mpi_run_test.sh MUSCULUS SCENARIO WORK_DIR
 set -u
 musculus=$1 scenario=$2 work=$3
@@ -18,7 +19,7 @@ common=(--no-plot -p "Recruitment/End time=40" -p "Output/ParaView interval=10")
 "$musculus" run "$scenario" -o ref -q "${common[@]}" -p "General/Threads=1" || fail "reference run"
 seed() { mkdir -p "$1" && cp ref/rest_state.json ref/a2_max.json "$1"/; }
 same() { # same DIR WHAT: DIR's outputs equal the reference's, bit for bit
-  for f in force.csv cell_states.csv firings.csv fibres_0002.vtp; do
+  for f in force.csv cell_states.csv motor_unit_states.csv firings.csv fibres_0002.vtp; do
     cmp -s "ref/$f" "$1/$f" || fail "$2: $f differs from the one-process run"
   done
 }
