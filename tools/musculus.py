@@ -335,6 +335,7 @@ class Result:
     """The output folder of a `musculus run`, read when first asked for: summary (summary.json as a dict),
     force (force.csv: t_ms, force_N, force_above_rest_N, ..., E), firings (firings.csv: time_ms, mu),
     cell_states (cell_states.csv: t_ms, slow_A_1, slow_A_2, ..., fast_K_t, ...),
+    motor_unit_states (motor_unit_states.csv: t_ms, mu1_slow_A_2, ..., per MU its mean A_2),
     completed (the summary says the run reached its end time), smoothness() (Eq. 20)."""
 
     def __init__(self, directory, command=None):
@@ -369,6 +370,10 @@ class Result:
     @property
     def cell_states(self):
         return self._load("cell_states.csv", read_table)
+
+    @property
+    def motor_unit_states(self):
+        return self._load("motor_unit_states.csv", read_table)
 
     @property
     def completed(self):

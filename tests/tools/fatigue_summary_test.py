@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """tools/fatigue_summary.py: the contractions it finds in a drive (on periods of an intermittent E, windows of a
 sustained one, the whole run without E), and its table and figure of a tiny run it makes (scenarios/quick.prm with
-an intermittent drive of 3 cycles, 15 ms on, 10 ms off: about 10 s) against that run's force.csv and
-cell_states.csv. If these fail, the force per contraction or the fatigue index is taken over the wrong samples.
+an intermittent drive of 3 cycles, 15 ms on, 10 ms off: about 10 s) against that run's force.csv, cell_states.csv,
+motor_unit_states.csv and firings.csv, and the same run without motor_unit_states.csv (an older run). If these fail,
+the force per contraction, the fatigue index or the per-MU A_2 peaks are taken over the wrong samples.
 
 The program: $MUSCULUS_BINARY (ctest sets it to the built musculus), else build/musculus.
 Needs numpy (ctest runs this with a Python that has it); the figure test needs matplotlib.
@@ -13,6 +14,7 @@ import csv
 import io
 import math
 import os
+import shutil
 import sys
 import tempfile
 import unittest
@@ -131,6 +133,43 @@ class IntermittentRun(unittest.TestCase):
             self.assertEqual(self.value(k, "end_fast_P"), s["fast_P"][row])
             window = (s["t_ms"] >= 25 * k) & (s["t_ms"] <= (25 * (k + 1) if k < 2 else 65))
             self.assertEqual(self.value(k, "peak_slow_A_2"), s["slow_A_2"][window].max())
+
+    def test_motor_units_per_contraction(self):
+        states = self.result.motor_unit_states
+        firings = self.result.firings
+        units = fatigue_summary.motor_unit_columns(states)
+        self.assertEqual([mu for mu, _, _ in units], list(range(1, 6)), "quick.prm has 5 MUs, 1-based")
+        self.assertEqual([ty for _, ty, _ in units], ["slow"] * 4 + ["fast"])
+        with open(os.path.join(self.dir, "fatigue_motor_units.csv"), newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.assertEqual(list(rows[0].keys()), ["contraction", "mu", "type", "firings", "peak_A_2", "peak_relative"])
+        self.assertEqual(len(rows), 3 * len(units))
+        t = states["t_ms"]
+        for row in rows:
+            k, mu = int(row["contraction"]) - 1, int(row["mu"])
+            _, ty, column = units[mu - 1]
+            self.assertEqual(row["type"], ty)
+            a, until = 25 * k, (25 * (k + 1) if k < 2 else 65)
+            window = (t >= a) & (t <= until)
+            self.assertEqual(float(row["peak_A_2"]), states[column][window].max())
+            first = states[column][(t >= 0) & (t <= 25)].max()
+            self.assertAlmostEqual(float(row["peak_relative"]), float(row["peak_A_2"]) / first, delta=1e-12)
+            f = firings["time_ms"][firings["mu"] == mu]
+            self.assertEqual(int(row["firings"]), ((f >= a) & ((f < until) if k < 2 else (f <= until))).sum())
+        fired = [r for r in rows if r["contraction"] == "1" and int(r["firings"]) > 0]
+        self.assertTrue(fired, "the drive at 0.5 recruits in the first contraction")
+        for r in fired:
+            self.assertGreater(float(r["peak_A_2"]), 2 * states[units[int(r["mu"]) - 1][2]][0],
+                               "a recruited MU's A_2 rises well above rest")
+
+    def test_a_run_without_motor_unit_states(self):
+        with tempfile.TemporaryDirectory() as d:
+            for name in ("force.csv", "cell_states.csv", "firings.csv"):
+                shutil.copy(os.path.join(self.dir, name), d)
+            with contextlib.redirect_stdout(io.StringIO()):
+                self.assertEqual(fatigue_summary.main([d, "--no-figure"]), 0)
+            self.assertTrue(os.path.exists(os.path.join(d, "fatigue.csv")))
+            self.assertFalse(os.path.exists(os.path.join(d, "fatigue_motor_units.csv")))
 
     def test_figure(self):
         try:
