@@ -16,7 +16,7 @@ From a run's output folder (force.csv, cell_states.csv, motor_unit_states.csv, f
                  points), over the same span: the MU's type, its number of firings, the peak of its A_2 and that
                  peak relative to the MU's first contraction's.
 Writes DIR/fatigue.csv (one row per contraction), DIR/fatigue_motor_units.csv (one row per contraction and MU; not
-for a run without motor_unit_states.csv: an older run, or Hodgkin-Huxley fibres) and DIR/fatigue.png: the force
+for a run without motor_unit_states.csv, one of an older musculus) and DIR/fatigue.png: the force
 over time with the contractions' peaks and means, the firings by MU (raster), K_t and P per type, the force per
 contraction, the A_2 peaks per type and, per MU that fired in the first contraction, its A_2 peak per contraction
 relative to the first's (coloured by type). Prints the fatigue index.
@@ -177,7 +177,7 @@ def motor_unit_columns(table):
 
 def summarize_motor_units(directory, threshold=0.0, window=1000.0):
     """The table of fatigue_motor_units.csv as (columns, rows) for the run in @p directory, over the contractions
-    of summarize(); None if the run has no motor_unit_states.csv (an older run, or no A_2 in its cell model)."""
+    of summarize(); None if the run has no motor_unit_states.csv (a run of an older musculus)."""
     np = musculus._numpy()
     run = musculus.load(directory)
     if not os.path.exists(run.path(MOTOR_UNIT_FILE)):

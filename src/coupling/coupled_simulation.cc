@@ -171,7 +171,8 @@ namespace musculus::coupling
     record.set_cell_state_columns(names);
 
     // motor_unit_states.csv: per MU (1-based, as firings.csv) whose type has A_2, its mean A_2;
-    // the column names carry the type (mu1_slow_A_2, ...). No column (Hodgkin-Huxley): no file.
+    // the column names carry the type (mu1_slow_A_2, ...). No column (a model without A_2, which
+    // setup::build_cell_models() refuses today): no file.
     const unsigned int n_mu = mu_pool.motor_units.size();
     std::vector<std::string> mu_names;
     motor_unit_column.assign(n_mu, -1);
