@@ -126,7 +126,9 @@ namespace musculus::fiber
 
   unsigned int Fibre::n_applied_firings() const
   {
-    return static_cast<unsigned int>(std::upper_bound(firings.begin(), firings.end(), t) -
+    // The fibre's time is a sum of steps: a firing at a coupling step's time has started at that
+    // step whatever the round-off of the sum (1e-9 ms is far below any step).
+    return static_cast<unsigned int>(std::upper_bound(firings.begin(), firings.end(), t + 1e-9) -
                                      firings.begin());
   }
 

@@ -119,7 +119,7 @@ namespace musculus::fiber
     const FibreSpec &spec() const { return fibre_spec; }
     const cell::CellModel &model() const { return *cell_model; }
     const FibreStatistics &statistics() const { return stats; }
-    /// Number of firings whose stimulus has started.
+    /// Number of firings whose stimulus has started (at a time up to the fibre's time + 1e-9 ms).
     unsigned int n_applied_firings() const;
 
     /// Writes the complete dynamic state (time, states, firings, detectors) for a checkpoint.

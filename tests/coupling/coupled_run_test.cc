@@ -263,14 +263,12 @@ namespace
             // The exact sums round each term to 2^-48: the means agree within 1e-12 absolute.
             const double eps = 1e-11;
             double lo = INFINITY, hi = -INFINITY, lo_r = INFINITY, hi_r = -INFINITY;
-            bool first_now = false;
             for (const unsigned int k : of_type)
               {
                 const double A_2 = mu.rows[r][k + 1];
                 lo = std::min(lo, A_2), hi = std::max(hi, A_2);
-                if (first[k] < f.t[r])
+                if (first[k] <= f.t[r])
                   lo_r = std::min(lo_r, A_2), hi_r = std::max(hi_r, A_2);
-                first_now |= first[k] == f.t[r];
               }
             const double T = cs.rows[r][all], R = cs.rows[r][recruited];
             EXPECT_TRUE(T >= lo - eps && T <= hi + eps) << ty << ", t = " << f.t[r];
@@ -279,10 +277,7 @@ namespace
                 EXPECT_TRUE(approx(mu.rows[r][of_type[0] + 1], T, eps, 1e-11))
                   << ty << ", t = " << f.t[r];
               }
-            // A first firing at the row's time counts as recruited once the fibre's own time (its
-            // sum of steps) reaches it: either way.
-            if (first_now)
-              continue;
+            // An MU whose first firing is at the row's time counts as recruited at that row.
             if (std::isnan(R))
               {
                 EXPECT_EQ(lo_r, INFINITY) << ty << ", t = " << f.t[r] << ": an MU has fired";
