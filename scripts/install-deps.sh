@@ -14,6 +14,7 @@ packages=(
   nlohmann-json3-dev      # summary.json
   libgtest-dev libgmock-dev libbenchmark-dev
   openmpi-bin libopenmpi-dev
+  libopenblas0-serial     # optimized BLAS/LAPACK for MUMPS (src/mechanics/README.md); serial: no threads
   python3 python3-matplotlib python3-numpy
 )
 
