@@ -23,6 +23,7 @@
 #include <sys/resource.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <optional>
@@ -497,10 +498,33 @@ namespace musculus::coupling
     if (n_processes > 1)
       MPI_Gather(
         &loop_times["fibres_s"], 1, MPI_DOUBLE, fibre_seconds.data(), 1, MPI_DOUBLE, 0, comm);
+    // The fibres' work, summed over the processes' cables (since the start or the resume).
+    std::array<unsigned long long, 4> work{{0, 0, 0, 0}};
+    for (unsigned int k = 0; k < cables.group.n_fibres(); ++k)
+      {
+        const fiber::FibreStatistics &st = cables.group[k].statistics();
+        work[0] += st.cell_node_steps;
+        work[1] += st.latent_node_steps;
+        work[2] += static_cast<unsigned long long>(st.steps) * cables.group[k].n_nodes();
+        work[3] += static_cast<unsigned long long>(st.uniform_steps) * cables.group[k].n_nodes();
+      }
+    if (n_processes > 1)
+      MPI_Reduce(root() ? MPI_IN_PLACE : work.data(),
+                 work.data(),
+                 4,
+                 MPI_UNSIGNED_LONG_LONG,
+                 MPI_SUM,
+                 0,
+                 comm);
     if (!root())
       return {};
     record.close();
     nlohmann::json j = summary(wall, !stopped);
+    j["fibre_work"]  = {{"cell_node_steps", work[0]},
+                        {"latent_node_steps", work[1]},
+                        {"node_splitting_steps", work[2]},
+                        {"uniform_node_steps", work[3]},
+                        {"since", options.resume ? "resume" : "start"}};
     std::vector<unsigned long> nodes(n_processes, 0);
     for (unsigned int k = 0; k < cables.layout.n_cables(); ++k)
       nodes[cables.layout.process_of[k]] += cables.n_nodes[k];

@@ -80,6 +80,22 @@ namespace
     EXPECT_GT(s["parameters"]["A2_max_uM"]["fast"].get<double>(),
               s["parameters"]["A2_rest_uM"]["fast"].get<double>())
       << "the tetanus must reach more A_2 than rest";
+    // The fibres' work: every splitting step of a node is active (one cell step), latent (a
+    // share of a catch-up step of Rest time step = 2 splitting steps) or uniform (the fibre as
+    // one cell). So the cell steps lie between the active steps plus half the latent ones and the
+    // active plus latent ones; the quick run has all three kinds.
+    const auto &work     = s["fibre_work"];
+    const double all     = work["node_splitting_steps"].get<double>(),
+                 latent  = work["latent_node_steps"].get<double>(),
+                 uniform = work["uniform_node_steps"].get<double>(),
+                 cell    = work["cell_node_steps"].get<double>();
+    EXPECT_GT(latent, 0.1 * all);
+    EXPECT_GT(uniform, 0.0);
+    const double active = all - latent - uniform;
+    EXPECT_GT(active, 0.1 * all);
+    EXPECT_GE(cell, active + 0.5 * latent);
+    EXPECT_LE(cell, active + latent + uniform);
+    EXPECT_EQ(work["since"].get<std::string>(), "start");
   }
 
   // Stopping at a checkpoint and resuming gives the uninterrupted force curve: if not, some state
