@@ -48,6 +48,18 @@ namespace musculus::coupling_test
     return dir;
   }
 
+  /// Runs scenarios/quick.prm into @p dir, stopped at @p stop_ms (a checkpoint to resume); its
+  /// output is returned through @p out. Exit status 0 is asserted by the caller.
+  inline int stopped_quick_run(const std::string &dir, const double stop_ms, std::string &out)
+  {
+    std::ostringstream stop;
+    stop << stop_ms;
+    return musculus::testing::run_command(musculus::testing::program() + " run " +
+                                            source_file("scenarios/quick.prm") +
+                                            " -q --no-plot --stop-at " + stop.str() + " -o " + dir,
+                                          &out);
+  }
+
   struct ForceTable
   {
     std::vector<double> t, force, above_rest;

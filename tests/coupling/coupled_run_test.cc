@@ -105,11 +105,7 @@ namespace
     const std::string full = quick_run();
     const std::string dir  = scratch_dir("resume");
     std::string out;
-    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
-                            " -q --no-plot --stop-at 23 -o " + dir,
-                          &out),
-              0)
-      << out;
+    ASSERT_EQ(stopped_quick_run(dir, 23, out), 0) << out;
     const nlohmann::json stopped = nlohmann::json::parse(std::ifstream(dir + "/summary.json"));
     ASSERT_FALSE(stopped["completed"].get<bool>());
     ASSERT_EQ(run_command(program() + " run -q --no-plot --resume " + dir, &out), 0) << out;
@@ -314,11 +310,7 @@ namespace
   {
     const std::string dir = scratch_dir("resume-old");
     std::string out;
-    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
-                            " -q --no-plot --stop-at 3 -o " + dir,
-                          &out),
-              0)
-      << out;
+    ASSERT_EQ(stopped_quick_run(dir, 3, out), 0) << out;
     ASSERT_TRUE(std::filesystem::remove(dir + "/motor_unit_states.csv"));
     ASSERT_EQ(run_command(program() + " run -q --no-plot --stop-at 6 --resume " + dir, &out), 0)
       << out;
@@ -373,11 +365,7 @@ namespace
   {
     const std::string dir = scratch_dir("resume-changed");
     std::string out;
-    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
-                            " -q --no-plot --stop-at 3 -o " + dir,
-                          &out),
-              0)
-      << out;
+    ASSERT_EQ(stopped_quick_run(dir, 3, out), 0) << out;
     const std::size_t rows = count_lines(dir + "/force.csv");
     const int rc           = run_command(program() + " run -q --no-plot --resume " + dir +
                                  " -p 'Coupling/Tetanus duration=400'",

@@ -23,6 +23,24 @@ namespace
   }
 
   const std::string block = " -p Mechanics/Mesh=block -p 'Mechanics/Block size=40,10,10'";
+
+  /// Runs `musculus mechanics ARGS --no-plot --output-dir DIR`, expects exit @p status (its output
+  /// in @p out, if given) and returns DIR/force_length.csv with its stretch, passive, total and
+  /// active columns.
+  musculus::io::CsvTable force_length_study(const std::string &args,
+                                            const std::string &dir,
+                                            const int status   = 0,
+                                            std::string *out_p = nullptr)
+  {
+    std::string out;
+    EXPECT_EQ(run_command(program() + " mechanics" + args + " --no-plot --output-dir " + dir, &out),
+              status)
+      << out;
+    if (out_p)
+      *out_p = out;
+    return musculus::io::read_csv(
+      dir + "/force_length.csv", {"stretch", "passive_force_N", "total_force_N", "active_force_N"});
+  }
 } // namespace
 
 // If this fails, the command's outputs (force.csv columns, the ParaView series) or its force are
@@ -96,17 +114,10 @@ TEST(MechanicsCommand, ForceAboveRestSubtractsThePassiveForce)
  */
 TEST(MechanicsCommand, ForceLengthStudyWritesPassiveAndActiveForce)
 {
-  const std::string dir = output_dir("force-length");
-  std::string out;
-  ASSERT_EQ(run_command(program() + " mechanics" + block + " -p 'Mechanics/Block elements=2,1,1'" +
-                          " -p 'Mechanics/Force-length stretches=1,1.05'" +
-                          " -p 'Mechanics/Force-length activation time=8' --no-plot --output-dir " +
-                          dir,
-                        &out),
-            0)
-    << out;
-  const auto table = musculus::io::read_csv(dir + "/force_length.csv",
-                                            {"stretch", "passive_force_N", "total_force_N"});
+  const auto table = force_length_study(block + " -p 'Mechanics/Block elements=2,1,1'" +
+                                          " -p 'Mechanics/Force-length stretches=1,1.05'" +
+                                          " -p 'Mechanics/Force-length activation time=8'",
+                                        output_dir("force-length"));
   ASSERT_EQ(table.rows.size(), 2u);
   const std::size_t passive = table.column("passive_force_N"),
                     total   = table.column("total_force_N");
@@ -125,26 +136,17 @@ TEST(MechanicsCommand, ForceLengthStudyWritesPassiveAndActiveForce)
  */
 TEST(MechanicsCommand, ForceLengthStudyKeepsTheLengthsThatConverge)
 {
-  const std::string dir   = output_dir("force-length-failure"),
-                    alone = output_dir("force-length-1.05");
-  const std::string args  = program() + " mechanics" + block +
-                           " -p 'Mechanics/Block elements=2,1,1'" +
-                           " -p 'Mechanics/Force-length activation time=8' --no-plot";
+  const std::string args =
+    block + " -p 'Mechanics/Block elements=2,1,1' -p 'Mechanics/Force-length activation time=8'";
   std::string out;
-  ASSERT_EQ(run_command(args + " -p 'Mechanics/Force-length stretches=1,0.3,1.05' --output-dir " +
-                          dir,
-                        &out),
-            1)
-    << out;
+  const auto table = force_length_study(args + " -p 'Mechanics/Force-length stretches=1,0.3,1.05'",
+                                        output_dir("force-length-failure"),
+                                        1,
+                                        &out);
   EXPECT_NE(out.find("did not converge at 1 stretch(es)"), std::string::npos) << out;
   EXPECT_NE(out.find("stretch 0.3:"), std::string::npos) << out;
-  ASSERT_EQ(run_command(args + " -p 'Mechanics/Force-length stretches=1.05' --output-dir " + alone,
-                        &out),
-            0)
-    << out;
-  const std::vector<std::string> columns = {"stretch", "passive_force_N", "total_force_N"};
-  const auto table = musculus::io::read_csv(dir + "/force_length.csv", columns);
-  const auto one   = musculus::io::read_csv(alone + "/force_length.csv", columns);
+  const auto one = force_length_study(args + " -p 'Mechanics/Force-length stretches=1.05'",
+                                      output_dir("force-length-1.05"));
   ASSERT_EQ(table.rows.size(), 3u);
   ASSERT_EQ(one.rows.size(), 1u);
   const std::size_t total = table.column("total_force_N");
@@ -163,17 +165,10 @@ TEST(MechanicsCommand, ForceLengthStudyKeepsTheLengthsThatConverge)
  */
 TEST(MechanicsCommand, TaForceLengthHasAMusclesShape)
 {
-  const std::string dir = output_dir("ta-force-length");
-  std::string out;
-  ASSERT_EQ(run_command(program() + " mechanics " + std::string(MUSCULUS_SOURCE_DIR) +
-                          "/scenarios/ta-force-length.prm" +
-                          " -p 'Mechanics/Force-length stretches=0.97,0.99,1.03' --no-plot" +
-                          " --output-dir " + dir,
-                        &out),
-            0)
-    << out;
-  const auto table = musculus::io::read_csv(dir + "/force_length.csv",
-                                            {"stretch", "passive_force_N", "active_force_N"});
+  const auto table =
+    force_length_study(" " + std::string(MUSCULUS_SOURCE_DIR) + "/scenarios/ta-force-length.prm" +
+                         " -p 'Mechanics/Force-length stretches=0.97,0.99,1.03'",
+                       output_dir("ta-force-length"));
   ASSERT_EQ(table.rows.size(), 3u);
   const std::size_t passive = table.column("passive_force_N"),
                     active  = table.column("active_force_N");
