@@ -20,6 +20,8 @@ using namespace musculus::cell;
 
 namespace
 {
+  using musculus::bench::node_states;
+  using musculus::bench::time_fast_steps;
   using musculus::bench::twitch_state;
 } // namespace
 
@@ -82,29 +84,14 @@ BENCHMARK(BM_ShortenRhsBatchWithCoefficients);
 /// One fast step (default scheme and step) of n nodes stored structure of arrays.
 static void BM_ShortenFastStep(benchmark::State &state)
 {
-  const auto model          = make_cell_model("shorten-fast");
-  const auto y0             = twitch_state(*model);
-  const std::size_t n_nodes = state.range(0);
-  const std::size_t stride  = (n_nodes + Batch::size - 1) / Batch::size * Batch::size;
-  std::vector<double> states(y0.size() * stride), i_app(n_nodes, 0.0);
-  for (std::size_t s = 0; s < y0.size(); ++s)
-    for (std::size_t i = 0; i < stride; ++i)
-      states[s * stride + i] = y0[s];
-  std::vector<double> fresh = states;
-  double t                  = 0.0;
-  for (auto _ : state)
-    {
-      fast_step(*model, t, default_fast_dt, n_nodes, stride, states.data(), i_app.data());
-      benchmark::DoNotOptimize(states.data());
-      t += default_fast_dt;
-      if (t > 5.0) // stay inside a realistic range of states
-        {
-          state.PauseTiming();
-          states = fresh;
-          t      = 0.0;
-          state.ResumeTiming();
-        }
-    }
+  const auto model           = make_cell_model("shorten-fast");
+  const auto y0              = twitch_state(*model);
+  const std::size_t n_nodes  = state.range(0);
+  const std::size_t stride   = (n_nodes + Batch::size - 1) / Batch::size * Batch::size;
+  std::vector<double> states = node_states(y0, stride, stride), i_app(n_nodes, 0.0);
+  time_fast_steps(state, states, [&](const double t, double *y) {
+    fast_step(*model, t, default_fast_dt, n_nodes, stride, y, i_app.data());
+  });
   state.counters["node-steps/s"] =
     benchmark::Counter(state.iterations() * n_nodes, benchmark::Counter::kIsRate);
 }

@@ -62,6 +62,8 @@ namespace
     return c.flops(flops_exp, flops_expm1, flops_log);
   }
 
+  using musculus::bench::node_states;
+  using musculus::bench::time_fast_steps;
   using musculus::bench::twitch_state;
 
   /**
@@ -213,12 +215,19 @@ namespace
     std::copy(x, x + n_chains, acc);
   }
 
-  /// Divisions per second (of doubles, all lanes) of one core (thread CPU time): the best of 10
-  /// runs of ~10 ms.
-  double measure_div_peak(const bool simd)
+  /**
+   * Operations per second (of doubles, all lanes) of one core (thread CPU time): the best of 10
+   * runs of @p calls calls of @p batch_rounds (SIMD) or @p scalar_rounds on n_chains accumulators
+   * starting at 1, each call n_chains n_inner rounds of @p ops_per_round operations.
+   */
+  template <typename BatchRounds, typename ScalarRounds>
+  double best_rate(const bool simd,
+                   const long calls,
+                   const double ops_per_round,
+                   const BatchRounds &batch_rounds,
+                   const ScalarRounds &scalar_rounds)
   {
-    double best      = 0.0;
-    const long calls = 2000;
+    double best = 0.0;
     for (int run = 0; run < 10; ++run)
       {
         const double start = thread_cpu_seconds();
@@ -228,7 +237,7 @@ namespace
             for (auto &x : acc)
               x = Batch(1.0);
             for (long i = 0; i < calls; ++i)
-              batch_div_rounds(acc, Batch(1.000001));
+              batch_rounds(acc);
             benchmark::DoNotOptimize(acc);
           }
         else
@@ -236,14 +245,25 @@ namespace
             double acc[n_chains];
             std::fill(acc, acc + n_chains, 1.0);
             for (long i = 0; i < calls; ++i)
-              scalar_div_rounds(acc, 1.000001);
+              scalar_rounds(acc);
             benchmark::DoNotOptimize(acc);
           }
         const double seconds = thread_cpu_seconds() - start;
-        const double n_div   = 1.0 * n_chains * n_inner * calls * (simd ? Batch::size : 1);
-        best                 = std::max(best, n_div / seconds);
+        const double ops = ops_per_round * n_chains * n_inner * calls * (simd ? Batch::size : 1);
+        best             = std::max(best, ops / seconds);
       }
     return best;
+  }
+
+  /// Divisions per second (of doubles, all lanes) of one core: runs of ~10 ms.
+  double measure_div_peak(const bool simd)
+  {
+    return best_rate(
+      simd,
+      2000,
+      1.0,
+      [](Batch *acc) { batch_div_rounds(acc, Batch(1.000001)); },
+      [](double *acc) { scalar_div_rounds(acc, 1.000001); });
   }
 
   double div_peak(const bool simd)
@@ -253,36 +273,15 @@ namespace
     return simd ? batch : scalar;
   }
 
-  /// Peak double flop/s of one core (thread CPU time): the best of 10 runs of ~10 ms.
+  /// Peak double flop/s of one core (an FMA is 2 flop): runs of ~10 ms.
   double measure_peak(const bool simd)
   {
-    double best      = 0.0;
-    const long calls = 10000;
-    for (int run = 0; run < 10; ++run)
-      {
-        const double start = thread_cpu_seconds();
-        if (simd)
-          {
-            Batch acc[n_chains];
-            for (auto &x : acc)
-              x = Batch(1.0);
-            for (long i = 0; i < calls; ++i)
-              batch_fma_rounds(acc, Batch(0.999999), Batch(1e-6));
-            benchmark::DoNotOptimize(acc);
-          }
-        else
-          {
-            double acc[n_chains];
-            std::fill(acc, acc + n_chains, 1.0);
-            for (long i = 0; i < calls; ++i)
-              scalar_fma_rounds(acc, 0.999999, 1e-6);
-            benchmark::DoNotOptimize(acc);
-          }
-        const double seconds = thread_cpu_seconds() - start;
-        const double flop    = 2.0 * n_chains * n_inner * calls * (simd ? Batch::size : 1);
-        best                 = std::max(best, flop / seconds);
-      }
-    return best;
+    return best_rate(
+      simd,
+      10000,
+      2.0,
+      [](Batch *acc) { batch_fma_rounds(acc, Batch(0.999999), Batch(1e-6)); },
+      [](double *acc) { scalar_fma_rounds(acc, 0.999999, 1e-6); });
   }
 
   double peak(const bool simd)
@@ -413,27 +412,12 @@ namespace
     const auto model              = make_cell_model(name);
     const auto y0                 = twitch_state(*model);
     constexpr std::size_t n_nodes = 512;
-    std::vector<double> states(y0.size() * stride), i_app(n_nodes, 0.0);
-    for (std::size_t s = 0; s < y0.size(); ++s)
-      for (std::size_t i = 0; i < n_nodes; ++i)
-        states[s * stride + i] = y0[s];
-    const std::vector<double> fresh = states;
-    const auto f                    = fast_step_counts(*model, y0);
+    std::vector<double> states    = node_states(y0, n_nodes, stride), i_app(n_nodes, 0.0);
+    const auto f                  = fast_step_counts(*model, y0);
     FastStepper stepper(*model);
-    double t = 0.0;
-    for (auto _ : state)
-      {
-        stepper.step(*model, t, default_fast_dt, n_nodes, stride, states.data(), i_app.data());
-        benchmark::DoNotOptimize(states.data());
-        t += default_fast_dt;
-        if (t > 5.0) // stay inside a realistic range of states
-          {
-            state.PauseTiming();
-            states = fresh;
-            t      = 0.0;
-            state.ResumeTiming();
-          }
-      }
+    time_fast_steps(state, states, [&](const double t, double *y) {
+      stepper.step(*model, t, default_fast_dt, n_nodes, stride, y, i_app.data());
+    });
     set_counters(state, "node-steps/s", static_cast<double>(state.iterations() * n_nodes), f, true);
   }
 

@@ -63,6 +63,8 @@ namespace
     return backend == 0 ? "built-in" : backend == 1 ? "compiled" : "interpreter";
   }
 
+  using musculus::bench::node_states;
+  using musculus::bench::time_fast_steps;
   using musculus::bench::twitch_state;
 
   void rhs_batch(benchmark::State &state, const bool coefficients)
@@ -102,29 +104,14 @@ BENCHMARK(BM_CellmlRhsBatchWithCoefficients)->Arg(0)->Arg(1)->Arg(2);
 /// One fast step (default scheme and step) of 513 nodes stored structure of arrays.
 static void BM_CellmlFastStep(benchmark::State &state)
 {
-  const CellModel &model    = model_of(static_cast<int>(state.range(0)));
-  const auto y0             = twitch_state(model);
-  const std::size_t n_nodes = 513;
-  const std::size_t stride  = (n_nodes + Batch::size - 1) / Batch::size * Batch::size;
-  std::vector<double> states(y0.size() * stride), i_app(n_nodes, 0.0);
-  for (std::size_t s = 0; s < y0.size(); ++s)
-    for (std::size_t i = 0; i < stride; ++i)
-      states[s * stride + i] = y0[s];
-  const std::vector<double> fresh = states;
-  double t                        = 0.0;
-  for (auto _ : state)
-    {
-      fast_step(model, t, default_fast_dt, n_nodes, stride, states.data(), i_app.data());
-      benchmark::DoNotOptimize(states.data());
-      t += default_fast_dt;
-      if (t > 5.0) // stay inside a realistic range of states
-        {
-          state.PauseTiming();
-          states = fresh;
-          t      = 0.0;
-          state.ResumeTiming();
-        }
-    }
+  const CellModel &model     = model_of(static_cast<int>(state.range(0)));
+  const auto y0              = twitch_state(model);
+  const std::size_t n_nodes  = 513;
+  const std::size_t stride   = (n_nodes + Batch::size - 1) / Batch::size * Batch::size;
+  std::vector<double> states = node_states(y0, stride, stride), i_app(n_nodes, 0.0);
+  time_fast_steps(state, states, [&](const double t, double *y) {
+    fast_step(model, t, default_fast_dt, n_nodes, stride, y, i_app.data());
+  });
   state.SetLabel(backend_name(static_cast<int>(state.range(0))));
   state.counters["node-steps/s"] =
     benchmark::Counter(state.iterations() * n_nodes, benchmark::Counter::kIsRate);
