@@ -64,6 +64,20 @@ namespace
     return set;
   }
 
+  /// The two elements' fibres as two MUs, one representative cable each, and their transfer.
+  struct TwoRepresentatives
+  {
+    static constexpr double h = 0.25;
+    const FibreSet set        = two_elements(h);
+    const RepresentativeFibres r{set, 2, h};
+    const std::vector<unsigned int> n_nodes{r.n_cable_points(0), r.n_cable_points(1)};
+    const ActivationTransfer transfer{set,
+                                      ActivationTransfer::representative_samples(r, n_nodes),
+                                      n_nodes,
+                                      gauss_points(),
+                                      2};
+  };
+
   std::vector<double> node_values(const unsigned int n, const double phase)
   {
     std::vector<double> v(n);
@@ -96,16 +110,13 @@ TEST(ActivationTransfer, RepresentativeGridIsTheCablesOwn)
 // Cables -> fibre points is the representatives' map, bit for bit (one cable per MU).
 TEST(ActivationTransfer, RepresentativeSamplesAreTheRepresentativesMap)
 {
-  const double h     = 0.25;
-  const FibreSet set = two_elements(h);
-  const RepresentativeFibres r(set, 2, h);
-  const std::vector<unsigned int> n_nodes{r.n_cable_points(0), r.n_cable_points(1)};
-  const ActivationTransfer transfer(
-    set, ActivationTransfer::representative_samples(r, n_nodes), n_nodes, gauss_points(), 2);
+  const TwoRepresentatives two;
+  const auto &n_nodes  = two.n_nodes;
+  const auto &transfer = two.transfer;
   const std::vector<std::vector<double>> cables{node_values(n_nodes[0], 0.3),
                                                 node_values(n_nodes[1], 1.1)};
-  EXPECT_EQ(transfer.to_fibre_points(cables), r.to_fibre_points(cables));
-  EXPECT_THROW(ActivationTransfer::representative_samples(r, {n_nodes[0] + 1, n_nodes[1]}),
+  EXPECT_EQ(transfer.to_fibre_points(cables), two.r.to_fibre_points(cables));
+  EXPECT_THROW(ActivationTransfer::representative_samples(two.r, {n_nodes[0] + 1, n_nodes[1]}),
                std::logic_error);
 }
 
@@ -114,13 +125,9 @@ TEST(ActivationTransfer, RepresentativeSamplesAreTheRepresentativesMap)
 // the per-type means weigh the MUs wrongly.
 TEST(ActivationTransfer, NodeWeightsGiveTheFibrePointSums)
 {
-  const double h     = 0.25;
-  const FibreSet set = two_elements(h);
-  const RepresentativeFibres r(set, 2, h);
-  const std::vector<unsigned int> n_nodes{r.n_cable_points(0), r.n_cable_points(1)};
-  const ActivationTransfer transfer(
-    set, ActivationTransfer::representative_samples(r, n_nodes), n_nodes, gauss_points(), 2);
-  const std::vector<std::vector<double>> w = transfer.cable_node_weights();
+  const TwoRepresentatives two;
+  const auto &n_nodes                      = two.n_nodes;
+  const std::vector<std::vector<double>> w = two.transfer.cable_node_weights();
   ASSERT_EQ(w.size(), 2u);
   for (unsigned int k = 0; k < 2; ++k)
     {
@@ -128,7 +135,7 @@ TEST(ActivationTransfer, NodeWeightsGiveTheFibrePointSums)
       std::vector<std::vector<double>> cables(2);
       cables[k]                        = node_values(n_nodes[k], 0.7 + k);
       cables[1 - k]                    = std::vector<double>(n_nodes[1 - k], 0.0);
-      const std::vector<double> values = transfer.to_fibre_points(cables);
+      const std::vector<double> values = two.transfer.to_fibre_points(cables);
       double point_sum = 0, node_sum = 0, weight = 0;
       for (const double v : values)
         point_sum += v;
