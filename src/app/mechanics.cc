@@ -319,13 +319,16 @@ namespace musculus::app
       // muscle is set to length passively and then stimulated: no length inherits the history
       // of the one before (the series leaves the muscle active, and a muscle relaxed after a
       // contraction is not back at its static equilibrium).
-      auto study          = std::make_unique<mechanics::QuasiStaticSolver>(run.mesh,
-                                                                  run.constants,
-                                                                  run.settings,
-                                                                  run.comm);
+      const auto new_solver = [&] {
+        return std::make_unique<mechanics::QuasiStaticSolver>(run.mesh,
+                                                              run.constants,
+                                                              run.settings,
+                                                              run.comm);
+      };
+      auto study          = new_solver();
       const double length = study_rest_length(run, *study);
       std::vector<std::vector<double>> rows;
-      // The activation time in steps: a quarter to rise, the rest held (and a quarter to fall).
+      // The activation time in steps: a quarter to rise, the rest held.
       const unsigned int n_active =
         static_cast<unsigned int>(std::lround(p.force_length_activation_ms / p.time_step_ms));
       const unsigned int n_ramp = std::max(1u, n_active / 4);
@@ -343,10 +346,7 @@ namespace musculus::app
       for (const double stretch : p.force_length_stretches)
         {
           if (!first)
-            study = std::make_unique<mechanics::QuasiStaticSolver>(run.mesh,
-                                                                   run.constants,
-                                                                   run.settings,
-                                                                   run.comm);
+            study = new_solver();
           first            = false;
           const double nan = std::numeric_limits<double>::quiet_NaN();
           double passive = nan, total = nan;
