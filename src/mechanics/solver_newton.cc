@@ -7,6 +7,7 @@
 #include <deal.II/lac/exceptions.h>
 
 #include <algorithm>
+#include <iomanip>
 #include <sstream>
 
 namespace musculus::mechanics
@@ -210,7 +211,12 @@ namespace musculus::mechanics
         << settings.max_step_halvings << "); scaled residual history:";
     for (const double r : history)
       out << " " << std::scientific << r;
-    out << " (tolerance " << settings.newton_tolerance << "). The last converged state is kept.";
+    out << " (tolerance " << settings.newton_tolerance << "). The last converged state is kept;"
+        << " its smallest det F at a Gauss point is " << std::defaultfloat << smallest_det_F
+        << ", at (" << std::fixed << std::setprecision(1) << smallest_det_F_at[0] << ", "
+        << smallest_det_F_at[1] << ", " << smallest_det_F_at[2]
+        << ") mm in the reference configuration (an element near inversion when it is far"
+        << " below 1).";
     throw SolverError(out.str());
   }
 } // namespace musculus::mechanics

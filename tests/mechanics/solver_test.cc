@@ -7,6 +7,7 @@
 #include "mechanics/solver.h"
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 
 using namespace musculus;
@@ -403,6 +404,23 @@ TEST(MechanicsSolver, DivergingSolveStopsWithClearError)
     {
       EXPECT_NE(std::string(e.what()).find("did not converge"), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("residual history"), std::string::npos) << e.what();
+      // The kept state's smallest det F and where: the block is incompressible and not inverted,
+      // so det F is near 1, at a Gauss point inside the unit block.
+      const std::string what = e.what();
+      const std::string key  = "smallest det F at a Gauss point is ";
+      const auto at          = what.find(key);
+      ASSERT_NE(at, std::string::npos) << what;
+      double det = 0, x = -1, y = -1, z = -1;
+      ASSERT_EQ(
+        std::sscanf(what.c_str() + at + key.size(), "%lf, at (%lf, %lf, %lf)", &det, &x, &y, &z), 4)
+        << what;
+      EXPECT_GT(det, 0.8) << what;
+      EXPECT_LT(det, 1.2) << what;
+      for (const double c : {x, y, z})
+        {
+          EXPECT_GT(c, 0.0) << what;
+          EXPECT_LT(c, 1.0) << what;
+        }
     }
   // The last converged state is kept and usable.
   EXPECT_TRUE(std::isfinite(solver.attachment_forces()[0].along_line));
