@@ -3,8 +3,6 @@
 // the point's terms added by the kernel of quadrature_point.h.
 #include "mechanics/solver_impl.h"
 
-#include <deal.II/base/mpi.h>
-
 #include <cmath>
 #include <limits>
 
@@ -44,10 +42,10 @@ namespace musculus::mechanics
     ScratchData scratch;
     CopyData copy(fe.n_dofs_per_cell());
     std::vector<double> local(fe.n_dofs_per_cell());
-    std::size_t point = 0;
-    bool inverted     = false;
-    double smallest   = std::numeric_limits<double>::infinity();
-    Point<3> smallest_at;
+    std::size_t point    = 0;
+    bool inverted        = false;
+    constexpr double inf = std::numeric_limits<double>::infinity();
+    DetFAt smallest{inf, Point<3>()}; // det F, a NaN as -inf (neither is > 0)
     for (std::size_t c = 0; c < cells.size(); ++c)
       {
         const CellGeometry &cell = geometry[c];
@@ -63,11 +61,9 @@ namespace musculus::mechanics
             // off).
             const double det_F = determinant(F);
             inverted           = inverted || !(det_F > 0.0);
-            if (!std::isnan(smallest) && (std::isnan(det_F) || det_F < smallest))
-              {
-                smallest    = det_F;
-                smallest_at = points[point].X;
-              }
+            const DetFAt here{std::isnan(det_F) ? -inf : det_F, points[point].X};
+            if (here.first < smallest.first)
+              smallest = here;
             const StressState s = material.evaluate(symmetrize(transpose(F) * F),
                                                     a0[point],
                                                     p,
@@ -98,16 +94,7 @@ namespace musculus::mechanics
     residual.compress(VectorOperation::add);
     full_residual.compress(VectorOperation::add);
     residual_norms(inverted);
-    reduce_smallest_det_F(smallest, smallest_at);
-  }
-
-  void QuasiStaticSolver::Impl::reduce_smallest_det_F(const double det, const Point<3> &at)
-  {
-    // A NaN det F counts as the smallest (it is not > 0 either), so it is reported, not hidden.
-    const double local = std::isnan(det) ? -std::numeric_limits<double>::infinity() : det;
-    const auto min     = Utilities::MPI::min_max_avg(local, comm);
-    smallest_det_F     = min.min;
-    smallest_det_F_at  = Utilities::MPI::broadcast(comm, at, min.min_index);
+    local_smallest_det_F = smallest;
   }
 
   void QuasiStaticSolver::Impl::residual_norms(const bool inverted)

@@ -33,6 +33,9 @@
 
 namespace musculus::mechanics
 {
+  /// A det F at a Gauss point and the point's reference position (mm).
+  using DetFAt = std::pair<double, dealii::Point<3>>;
+
   /// Position of a (possibly refined) cell inside its coarse cell: unit coordinates origin + size
   /// * x.
   struct SubBox
@@ -140,10 +143,10 @@ namespace musculus::mechanics
     double total_volume = 0;
     double scale_u = 1, scale_p = 1;
     double norm_u = 0, norm_p = 0;
-    /// The smallest det F at a Gauss point in the last assembly (over all processes) and that
-    /// point's reference position (mm): how close the state is to inverting an element.
-    double smallest_det_F = 1;
-    dealii::Point<3> smallest_det_F_at;
+    /// The smallest det F at this process's Gauss points in the last assembly (a NaN as -inf)
+    /// and where: how close the state is to inverting an element. Reduced over the processes only
+    /// for the error of a failed solve.
+    DetFAt local_smallest_det_F{1.0, dealii::Point<3>()};
     std::vector<double> history;
     unsigned int iterations = 0;
 
@@ -197,8 +200,6 @@ namespace musculus::mechanics
     void assemble(bool with_matrix);
     /// norm_u and norm_p of the assembled residual (norm_u infinite if an element is inverted).
     void residual_norms(bool inverted);
-    /// Sets smallest_det_F and smallest_det_F_at from this process's smallest @p det at @p at.
-    void reduce_smallest_det_F(double det, const dealii::Point<3> &at);
 
     // Newton and load stepping (solver_newton.cc).
     double merit() const { return std::hypot(norm_u / scale_u, norm_p / scale_p); }

@@ -4,6 +4,7 @@
 #include "io/input_error.h"
 #include "mechanics/solver_impl.h"
 
+#include <deal.II/base/mpi.h>
 #include <deal.II/lac/exceptions.h>
 
 #include <algorithm>
@@ -211,10 +212,17 @@ namespace musculus::mechanics
         << settings.max_step_halvings << "); scaled residual history:";
     for (const double r : history)
       out << " " << std::scientific << r;
+    // Every process fails here together (the norms are reduced), so the gather is collective.
+    // Points within round-off of each other (a symmetric mesh) may be named differently on
+    // another number of processes; the value agrees to its printed digits.
+    const std::vector<DetFAt> all = Utilities::MPI::all_gather(comm, local_smallest_det_F);
+    const auto &[det_F, at] =
+      *std::min_element(all.begin(), all.end(), [](const DetFAt &a, const DetFAt &b) {
+        return a.first < b.first;
+      });
     out << " (tolerance " << settings.newton_tolerance << "). The last converged state is kept;"
-        << " its smallest det F at a Gauss point is " << std::defaultfloat << smallest_det_F
-        << ", at (" << std::fixed << std::setprecision(1) << smallest_det_F_at[0] << ", "
-        << smallest_det_F_at[1] << ", " << smallest_det_F_at[2]
+        << " its smallest det F at a Gauss point is " << std::defaultfloat << det_F << ", at ("
+        << std::fixed << std::setprecision(1) << at[0] << ", " << at[1] << ", " << at[2]
         << ") mm in the reference configuration (an element near inversion when it is far"
         << " below 1).";
     throw SolverError(out.str());
