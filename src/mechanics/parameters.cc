@@ -147,6 +147,14 @@ namespace musculus::mechanics
                         entry_text(d.line_search),
                         Patterns::Bool(),
                         "Backtracking line search on the residual norm in each Newton step.");
+      prm.declare_entry(
+        "Pressure element",
+        d.pressure_element,
+        Patterns::Selection("Q1|P1disc"),
+        "The pressure of the incompressible mixed formulation, with the Q2 displacement: Q1 = "
+        "trilinear and continuous (Taylor-Hood, as published); P1disc = linear in each element, "
+        "discontinuous between elements, so that every element keeps its volume and the pressure "
+        "can jump between muscle and passive tissue. doc/mechanics.md, \"Pressure element\".");
     }
 
     /// Boundary conditions and the force path (doc/model.md section 7).
@@ -292,6 +300,7 @@ namespace musculus::mechanics
     max_newton_iterations      = prm.get_integer("Max Newton iterations");
     max_step_halvings          = prm.get_integer("Max step halvings");
     line_search                = prm.get_bool("Line search");
+    pressure_element           = prm.get("Pressure element");
     prescribed_displacement_mm = prm.get_double("Prescribed displacement");
     force_transmission         = prm.get("Force transmission");
     aponeurosis_thickness_mm   = prm.get_double("Aponeurosis thickness");

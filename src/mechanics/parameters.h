@@ -45,6 +45,7 @@ namespace musculus::mechanics
     unsigned int max_newton_iterations = 25;
     unsigned int max_step_halvings     = 6;
     bool line_search                   = true;
+    std::string pressure_element       = "Q1"; ///< "Q1" or "P1disc" (doc/model.md section 7)
 
     // Boundary conditions and force transmission (doc/model.md section 7)
     double prescribed_displacement_mm =

@@ -38,14 +38,15 @@ namespace musculus::mechanics
   double pressure(const std::vector<double> &local, const LocalDofs &dofs, const PressureValues &N)
   {
     double p = 0;
-    for (unsigned int b = 0; b < n_p_nodes; ++b)
+    for (unsigned int b = 0; b < dofs.n_p; ++b)
       p += local[dofs.p[b]] * N[b];
     return p;
   }
 
-  CopyData::CopyData(const unsigned int dofs_per_cell)
+  CopyData::CopyData(const unsigned int dofs_per_cell, const unsigned int n_pressure)
       : K_uu(n_u_nodes * 9 * n_u_nodes)
-      , K_up(n_u_nodes * 3 * n_p_nodes)
+      , K_up(n_u_nodes * 3 * n_pressure)
+      , n_p(n_pressure)
       , cell_matrix(dofs_per_cell, dofs_per_cell)
       , cell_rhs(dofs_per_cell)
   {
@@ -64,7 +65,7 @@ namespace musculus::mechanics
     for (unsigned int a = 0; a < n_u_nodes; ++a)
       for (unsigned int i = 0; i < 3; ++i)
         cell_rhs(dofs.u[a][i]) = r_u[3 * a + i];
-    for (unsigned int b = 0; b < n_p_nodes; ++b)
+    for (unsigned int b = 0; b < n_p; ++b)
       cell_rhs(dofs.p[b]) = r_p[b];
     if (!with_matrix)
       return;
@@ -80,15 +81,15 @@ namespace musculus::mechanics
           }
     for (unsigned int a = 0; a < n_u_nodes; ++a)
       for (unsigned int i = 0; i < 3; ++i)
-        for (unsigned int b = 0; b < n_p_nodes; ++b)
+        for (unsigned int b = 0; b < n_p; ++b)
           {
             const unsigned int row = dofs.u[a][i], col = dofs.p[b];
-            const double k        = K_up[(3 * a + i) * n_p_nodes + b];
+            const double k        = K_up[(3 * a + i) * n_p + b];
             cell_matrix(row, col) = k;
             cell_matrix(col, row) = k;
           }
-    for (unsigned int b = 0; b < n_p_nodes; ++b)
-      for (unsigned int e = 0; e < n_p_nodes; ++e)
+    for (unsigned int b = 0; b < n_p; ++b)
+      for (unsigned int e = 0; e < n_p; ++e)
         cell_matrix(dofs.p[b], dofs.p[e]) = 0.0;
   }
 
@@ -162,7 +163,7 @@ namespace musculus::mechanics
                           const double w,
                           const bool with_matrix)
   {
-    for (unsigned int b = 0; b < n_p_nodes; ++b)
+    for (unsigned int b = 0; b < copy.n_p; ++b)
       copy.r_p[b] -= N[b] * (stress.J - 1.0) * w;
     if (!with_matrix)
       return;
@@ -172,8 +173,8 @@ namespace musculus::mechanics
       for (unsigned int i = 0; i < 3; ++i)
         {
           const double Fpg = Fp[i][0] * g[0][a] + Fp[i][1] * g[1][a] + Fp[i][2] * g[2][a];
-          for (unsigned int b = 0; b < n_p_nodes; ++b)
-            copy.K_up[(3 * a + i) * n_p_nodes + b] += Fpg * N[b];
+          for (unsigned int b = 0; b < copy.n_p; ++b)
+            copy.K_up[(3 * a + i) * copy.n_p + b] += Fpg * N[b];
         }
   }
 } // namespace musculus::mechanics

@@ -1,8 +1,8 @@
 #pragma once
 
 // Private to the solver (src/mechanics/solver_*.cc): the residual and tangent of one quadrature
-// point of the Q2-Q1 cell, apart from the loop over cells that assembles them (deal.II step-44's
-// ScratchData / CopyData). Not part of the mechanics interface.
+// point of the Q2 displacement / P1disc or Q1 pressure cell, apart from the loop over cells that
+// assembles them (deal.II step-44's ScratchData / CopyData). Not part of the mechanics interface.
 
 #include "mechanics/material.h"
 
@@ -16,19 +16,22 @@
 
 namespace musculus::mechanics
 {
-  /// Nodes of the Q2 displacement and Q1 pressure elements of the solver.
-  constexpr unsigned int n_u_nodes = 27, n_p_nodes = 8;
+  /// Nodes of the Q2 displacement element; the most pressure shape functions of a cell (Q1: 8,
+  /// P1disc: 4; PressureElement in solver.h).
+  constexpr unsigned int n_u_nodes = 27, max_p_nodes = 8;
 
-  /// Shape gradients (of the Q2 nodes) or values (of the Q1 nodes) at one point.
+  /// Shape gradients (of the Q2 nodes) or values (of the pressure shape functions, the first n_p
+  /// of the array) at one point.
   using NodeGradients  = std::array<dealii::Tensor<1, 3>, n_u_nodes>;
-  using PressureValues = std::array<double, n_p_nodes>;
+  using PressureValues = std::array<double, max_p_nodes>;
 
-  /// The local DoF of displacement component c at Q2 node a (u[a][c]) and of the pressure at Q1
-  /// node b (p[b]) in the FESystem Q2^3 x Q1 of the solver.
+  /// The local DoF of displacement component c at Q2 node a (u[a][c]) and of pressure shape
+  /// function b < n_p (p[b]) in the FESystem Q2^3 x (P1disc or Q1) of the solver.
   struct LocalDofs
   {
     std::array<std::array<unsigned int, 3>, n_u_nodes> u;
-    std::array<unsigned int, n_p_nodes> p;
+    std::array<unsigned int, max_p_nodes> p;
+    unsigned int n_p = 0;
   };
 
   /**
@@ -54,7 +57,7 @@ namespace musculus::mechanics
                                               const LocalDofs &dofs) const;
   };
 
-  /// p = sum_b p_b N_b at a point with Q1 shape values @p N.
+  /// p = sum_b p_b N_b at a point with pressure shape values @p N.
   double pressure(const std::vector<double> &local, const LocalDofs &dofs, const PressureValues &N);
 
   /**
@@ -65,15 +68,17 @@ namespace musculus::mechanics
   struct CopyData
   {
     /// K_uu[(a * 9 + 3 c + d) * n_u_nodes + b] couples (node a, component c) with (b, d) for
-    /// b <= a (the Jacobian is symmetric); K_up[(3 a + c) * n_p_nodes + b] couples (a, c) with
-    /// pressure node b.
+    /// b <= a (the Jacobian is symmetric); K_up[(3 a + c) * n_p + b] couples (a, c) with
+    /// pressure shape function b.
     std::vector<double> K_uu, K_up;
     std::array<double, 3 * n_u_nodes> r_u;
-    std::array<double, n_p_nodes> r_p;
+    std::array<double, max_p_nodes> r_p;
+    unsigned int n_p; ///< pressure shape functions per cell
     dealii::FullMatrix<double> cell_matrix;
     dealii::Vector<double> cell_rhs;
 
-    explicit CopyData(unsigned int dofs_per_cell);
+    /// Accumulators of a cell with @p dofs_per_cell DoFs, @p n_p of them pressure.
+    CopyData(unsigned int dofs_per_cell, unsigned int n_p);
     /// Zeroes the accumulators (before a cell).
     void reset();
     /// cell_rhs (and with @p with_matrix the whole cell_matrix, both triangles) from the
@@ -99,8 +104,8 @@ namespace musculus::mechanics
                               bool with_matrix);
 
   /**
-   * The incompressibility terms of one volume point with Q1 shape values @p N: the constraint's
-   * residual \f$R_{p,b} \mathrel{-}= \int N_b (J - 1)\f$ and the coupling
+   * The incompressibility terms of one volume point with pressure shape values @p N: the
+   * constraint's residual \f$R_{p,b} \mathrel{-}= \int N_b (J - 1)\f$ and the coupling
    * \f$K_{(a,i)(p,b)} = \int (F\, \partial S/\partial p)_{iA}\, \partial N_a/\partial X_A\, N_b\f$.
    */
   void add_pressure_terms(const ScratchData &scratch,

@@ -25,6 +25,7 @@ namespace musculus::mechanics
     s.max_newton_iterations      = p.max_newton_iterations;
     s.max_step_halvings          = p.max_step_halvings;
     s.line_search                = p.line_search;
+    s.pressure                   = pressure_element_from_name(p.pressure_element);
     s.transmission               = force_transmission_from_name(p.force_transmission);
     s.aponeurosis.thickness      = p.aponeurosis_thickness_mm;
     s.aponeurosis.tendon_modulus = p.tendon_modulus_MPa;
@@ -39,6 +40,16 @@ namespace musculus::mechanics
         s.line_of_action = line / line.norm();
       }
     return s;
+  }
+
+  PressureElement pressure_element_from_name(const std::string &name)
+  {
+    if (name == "P1disc")
+      return PressureElement::discontinuous_p1;
+    if (name == "Q1")
+      return PressureElement::continuous_q1;
+    throw InputError("Mechanics/Pressure element = '" + name +
+                     "': expected Q1 or P1disc (doc/model.md section 7)");
   }
 
   ForceTransmission force_transmission_from_name(const std::string &name)

@@ -43,6 +43,25 @@ namespace musculus::mechanics
   /// "tendon", "rigid insertion" or "end faces" (the parameter-file names).
   ForceTransmission force_transmission_from_name(const std::string &name);
 
+  /**
+   * The pressure space of the mixed formulation (doc/model.md section 7):
+   *  - continuous_q1 (Taylor-Hood Q2-Q1, the default): trilinear and continuous, the constraint
+   *    only in a weak average over the patch of cells around each vertex;
+   *  - discontinuous_p1 (Q2-P1disc): linear in each cell (deal.II's FE_DGP(1), mapped), no
+   *    continuity between cells; the constraint holds in every cell, so each cell keeps its
+   *    volume, and the pressure may jump where the stress does (muscle against passive tissue,
+   *    recruited against idle fibres).
+   * Both are inf-sup stable with the Q2 displacement.
+   */
+  enum class PressureElement
+  {
+    continuous_q1,
+    discontinuous_p1
+  };
+
+  /// "Q1" or "P1disc" (the parameter-file names).
+  PressureElement pressure_element_from_name(const std::string &name);
+
   /// Numerical settings of the quasi-static solver (subsection "Mechanics").
   struct SolverSettings
   {
@@ -57,6 +76,7 @@ namespace musculus::mechanics
     unsigned int max_newton_iterations = 25;
     unsigned int max_step_halvings     = 6;
     bool line_search                   = true;
+    PressureElement pressure           = PressureElement::continuous_q1;
 
     static SolverSettings from(const MechanicsParameters &parameters);
   };
@@ -138,7 +158,9 @@ namespace musculus::mechanics
 
   /**
    * Quasi-static incompressible finite elasticity of the muscle (doc/model.md section 7): total
-   * Lagrangian, Taylor-Hood Q2-Q1 (displacement u, continuous pressure p) on the muscle mesh with
+   * Lagrangian, Q2 displacement u and a Q1 (Taylor-Hood, the default) or P1disc pressure p
+   * (PressureElement)
+   * on the muscle mesh with
    * its exact tri-quadratic geometry (a degree-2 MappingQCache evaluated from the elements' 27
    * nodes, exact on refined meshes too), the MuscleMaterial law at every Gauss point, Newton's
    * method with line search, load stepping (halving) and a sparse direct solve (symmetric

@@ -40,7 +40,7 @@ namespace musculus::mechanics
     residual      = 0;
     full_residual = 0;
     ScratchData scratch;
-    CopyData copy(fe.n_dofs_per_cell());
+    CopyData copy(fe.n_dofs_per_cell(), local_dofs.n_p);
     std::vector<double> local(fe.n_dofs_per_cell());
     std::size_t point    = 0;
     bool inverted        = false;

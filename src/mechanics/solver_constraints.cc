@@ -8,6 +8,8 @@
 #include <deal.II/lac/sparsity_tools.h>
 #include <deal.II/numerics/vector_tools_boundary.h>
 
+#include <algorithm>
+
 namespace musculus::mechanics
 {
   using namespace dealii;
@@ -89,11 +91,17 @@ namespace musculus::mechanics
     if (pin_pressure)
       {
         const types::global_dof_index first =
-          Utilities::MPI::min(owned_pressure.n_elements() > 0 ? *owned_pressure.begin()
-                                                              : numbers::invalid_dof_index,
+          Utilities::MPI::min(owned_constant_pressure.n_elements() > 0
+                                ? *owned_constant_pressure.begin()
+                                : numbers::invalid_dof_index,
                               comm);
+        // Every constant-carrying shape function has the same coefficient for the constant
+        // (Q1: 1 at each node; P1disc: the constant mode's).
+        const double coefficient = *std::find_if(unit_constant.begin(),
+                                                 unit_constant.end(),
+                                                 [](const double c) { return c != 0.0; });
         if (relevant.is_element(first))
-          dirichlet_targets[first] = pin_value;
+          dirichlet_targets[first] = pin_value * coefficient;
       }
     constraints.clear();
     constraints.reinit(relevant);

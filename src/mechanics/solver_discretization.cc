@@ -6,9 +6,12 @@
 
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/dofs/dof_tools.h>
+#include <deal.II/fe/fe_dgp.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
+#include <deal.II/lac/full_matrix.h>
 
+#include <cmath>
 #include <limits>
 
 namespace musculus::mechanics
@@ -40,6 +43,17 @@ namespace musculus::mechanics
     return box;
   }
 
+  namespace
+  {
+    /// Q2 displacement with the pressure element of @p pressure (doc/model.md section 7).
+    FESystem<3> make_fe(const PressureElement pressure)
+    {
+      if (pressure == PressureElement::continuous_q1)
+        return FESystem<3>(FE_Q<3>(2), 3, FE_Q<3>(1), 1);
+      return FESystem<3>(FE_Q<3>(2), 3, FE_DGP<3>(1), 1);
+    }
+  } // namespace
+
   QuasiStaticSolver::Impl::Impl(const anatomy::MuscleMesh &mesh,
                                 const MaterialConstants &constants,
                                 const SolverSettings &s,
@@ -51,7 +65,7 @@ namespace musculus::mechanics
       , elements(mesh.elements)
       , force_path(mesh.force_path)
       , tria(c)
-      , fe(FE_Q<3>(2), 3, FE_Q<3>(1), 1)
+      , fe(make_fe(s.pressure))
       , mapping(2)
       , quadrature(3)
   {
@@ -72,8 +86,17 @@ namespace musculus::mechanics
     // Start from the stress-free reference: u = 0 and p = c1 + 2 c2 make S(I) = 0 for the
     // matrix (doc/model.md section 7), so an unloaded solve has nothing to do and the first Newton
     // step of a loaded one does not also have to find the pressure scale.
-    for (const auto dof : owned_pressure)
-      converged[dof] = material.constants().c1 + 2.0 * material.constants().c2;
+    const double p0 = material.constants().c1 + 2.0 * material.constants().c2;
+    owned_constant_pressure.set_size(dof_handler.n_dofs());
+    for (std::size_t c = 0; c < cells.size(); ++c)
+      for (unsigned int b = 0; b < local_dofs.n_p; ++b)
+        {
+          const types::global_dof_index dof = geometry[c].dofs[local_dofs.p[b]];
+          if (owned.is_element(dof))
+            converged[dof] = p0 * unit_constant[b];
+          if (unit_constant[b] != 0.0 && owned.is_element(dof))
+            owned_constant_pressure.add_index(dof);
+        }
     converged.compress(VectorOperation::insert);
     solution = converged;
     residual.reinit(owned, comm);
@@ -241,7 +264,10 @@ namespace musculus::mechanics
 
   void QuasiStaticSolver::Impl::init_shape_functions()
   {
-    AssertThrow(fe.n_dofs_per_cell() == 3 * n_u_nodes + n_p_nodes, ExcInternalError());
+    local_dofs.n_p = fe.base_element(1).n_dofs_per_cell();
+    AssertThrow(local_dofs.n_p <= max_p_nodes &&
+                  fe.n_dofs_per_cell() == 3 * n_u_nodes + local_dofs.n_p,
+                ExcInternalError());
     for (unsigned int i = 0; i < fe.n_dofs_per_cell(); ++i)
       {
         const auto [component, node] = fe.system_to_component_index(i);
@@ -256,9 +282,30 @@ namespace musculus::mechanics
       {
         for (unsigned int a = 0; a < n_u_nodes; ++a)
           unit_gradients[q][a] = fe.base_element(0).shape_grad(a, quadrature.point(q));
-        for (unsigned int b = 0; b < n_p_nodes; ++b)
+        unit_values[q].fill(0.0);
+        for (unsigned int b = 0; b < local_dofs.n_p; ++b)
           unit_values[q][b] = fe.base_element(1).shape_value(b, quadrature.point(q));
       }
+    // The constant 1 in the pressure space: its L2 projection on the unit cell, exact because
+    // both spaces contain the constants (Q1: every coefficient 1; P1disc: the first, the
+    // constant Legendre mode), rounded to those exact values.
+    const unsigned int n_p = local_dofs.n_p;
+    FullMatrix<double> mass(n_p, n_p);
+    Vector<double> load(n_p), coefficients(n_p);
+    for (unsigned int q = 0; q < quadrature.size(); ++q)
+      for (unsigned int b = 0; b < n_p; ++b)
+        {
+          load(b) += unit_values[q][b] * quadrature.weight(q);
+          for (unsigned int e = 0; e < n_p; ++e)
+            mass(b, e) += unit_values[q][b] * unit_values[q][e] * quadrature.weight(q);
+        }
+    mass.gauss_jordan();
+    mass.vmult(coefficients, load);
+    unit_constant.fill(0.0);
+    for (unsigned int b = 0; b < n_p; ++b)
+      unit_constant[b] = std::abs(coefficients(b) - std::round(coefficients(b))) < 1e-12
+                           ? std::round(coefficients(b))
+                           : coefficients(b);
   }
 
   void QuasiStaticSolver::Impl::init_points()

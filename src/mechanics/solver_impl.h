@@ -63,6 +63,9 @@ namespace musculus::mechanics
     dealii::MappingQCache<3> mapping;
     dealii::QGauss<3> quadrature;
     dealii::IndexSet owned, relevant, owned_pressure;
+    /// The owned pressure DoFs that carry the constant (Q1: all; P1disc: each cell's constant
+    /// mode); the pressure pin holds the first of them.
+    dealii::IndexSet owned_constant_pressure;
     dealii::AffineConstraints<double> constraints;
     std::map<dealii::types::global_dof_index, double> dirichlet_targets;
     std::vector<DirichletCondition> conditions;
@@ -97,6 +100,8 @@ namespace musculus::mechanics
     /// Q2 shape gradients and Q1 shape values on the unit cell at the quadrature points ([q]).
     std::vector<NodeGradients> unit_gradients;
     std::vector<PressureValues> unit_values;
+    /// The coefficients of the constant 1 in the cell's pressure shape functions.
+    PressureValues unit_constant{};
     std::vector<GaussPoint> points;
     std::vector<dealii::Tensor<1, 3>> a0;
     std::vector<ActiveState> active_target, active_converged, active_now;

@@ -184,8 +184,9 @@ TEST(MechanicsSolver, ForceVelocityInAUniaxialRamp)
 /*
  * Patch test: a homogeneous deformation u = (F - I) X with det F = 1 prescribed on the whole
  * boundary of a distorted (curved tri-quadratic) 2x2x2 mesh of the matrix material, pressure pinned
- * at one node: the Q2-Q1 solution must be exactly u = (F - I) X and p = p0 everywhere (the
- * isoparametric Q2 space contains linear fields). If this fails, the mapping, the assembly or the
+ * at one node (P1disc: the constant mode of one cell): with either pressure element the solution
+ * must be exactly u = (F - I) X and p = p0 everywhere (the isoparametric Q2 space contains linear
+ * fields, both pressure spaces the constants). If this fails, the mapping, the assembly or the
  * constraints are inconsistent.
  */
 TEST(MechanicsSolver, PatchTestOnDistortedMesh)
@@ -197,32 +198,83 @@ TEST(MechanicsSolver, PatchTestOnDistortedMesh)
   auto mesh = make_block_mesh(Point<3>(1, 1, 1), {{2, 2, 2}}, distortion);
   for (auto &e : mesh.elements)
     e.fibre.axis = -1;
-  QuasiStaticSolver solver(mesh, default_constants(), settings());
-  Tensor<2, 3> F;
-  F[0][0] = 1.1, F[0][1] = 0.1, F[1][1] = 1 / 1.1, F[1][2] = 0.05, F[2][2] = 1.0;
-  const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
-  std::vector<DirichletCondition> all;
-  for (const dealii::types::boundary_id id : {first_attachment_id, second_attachment_id})
-    all.push_back(
-      DirichletCondition{id, {{true, true, true}}, [H](const Point<3> &X) { return H * X; }});
-  for (const dealii::types::boundary_id id : {2, 3, 4, 5})
-    all.push_back(DirichletCondition{dealii::types::boundary_id(id),
-                                     {{true, true, true}},
-                                     [H](const Point<3> &X) { return H * X; }});
-  solver.set_dirichlet_conditions(all);
-  const double p0 = 0.002;
-  solver.set_pressure_pin(p0);
-  solver.solve();
-  const auto values = solver.point_values();
-  double u_error = 0, p_error = 0;
-  for (std::size_t i = 0; i < values.size(); ++i)
+  for (const PressureElement element :
+       {PressureElement::continuous_q1, PressureElement::discontinuous_p1})
     {
-      u_error = std::max(u_error, (values[i].u - H * solver.gauss_points()[i].X).norm());
-      p_error = std::max(p_error, std::abs(values[i].p - p0));
+      SCOPED_TRACE(element == PressureElement::continuous_q1 ? "Q1" : "P1disc");
+      SolverSettings s = settings();
+      s.pressure       = element;
+      QuasiStaticSolver solver(mesh, default_constants(), s);
+      Tensor<2, 3> F;
+      F[0][0] = 1.1, F[0][1] = 0.1, F[1][1] = 1 / 1.1, F[1][2] = 0.05, F[2][2] = 1.0;
+      const Tensor<2, 3> H = F - dealii::unit_symmetric_tensor<3>();
+      std::vector<DirichletCondition> all;
+      for (const dealii::types::boundary_id id : {first_attachment_id, second_attachment_id})
+        all.push_back(
+          DirichletCondition{id, {{true, true, true}}, [H](const Point<3> &X) { return H * X; }});
+      for (const dealii::types::boundary_id id : {2, 3, 4, 5})
+        all.push_back(DirichletCondition{dealii::types::boundary_id(id),
+                                         {{true, true, true}},
+                                         [H](const Point<3> &X) { return H * X; }});
+      solver.set_dirichlet_conditions(all);
+      const double p0 = 0.002;
+      solver.set_pressure_pin(p0);
+      solver.solve();
+      const auto values = solver.point_values();
+      double u_error = 0, p_error = 0;
+      for (std::size_t i = 0; i < values.size(); ++i)
+        {
+          u_error = std::max(u_error, (values[i].u - H * solver.gauss_points()[i].X).norm());
+          p_error = std::max(p_error, std::abs(values[i].p - p0));
+        }
+      EXPECT_LT(u_error, 1e-10);
+      EXPECT_LT(p_error, 1e-10);
+      EXPECT_LT(solver.max_volume_change(), 1e-8);
     }
-  EXPECT_LT(u_error, 1e-10);
-  EXPECT_LT(p_error, 1e-10);
-  EXPECT_LT(solver.max_volume_change(), 1e-8);
+}
+
+/*
+ * What the discontinuous pressure adds (doc/mechanics.md, "Pressure element"): the constraint
+ * holds in every cell, so each cell keeps its reference volume, int_K J dV = |K|, to solver
+ * tolerance; the continuous Q1 pressure enforces it only in patch averages. A fusiform block
+ * under full activation (the fusiform test below), with its middle half passive so that the
+ * stress jumps between cells, as between the TA's muscle and its passive sheet. Measured: P1disc
+ * largest relative cell volume change 5e-13; Q1 0.047. If the P1disc bound fails, the pressure
+ * space is not discontinuous or the constraint is not assembled cell by cell; if the Q1 one fails,
+ * the test no longer tells the two apart.
+ */
+TEST(MechanicsSolver, DiscontinuousPressureKeepsEveryCellVolume)
+{
+  const Point<3> size(40, 10, 10);
+  auto mesh                   = make_block_mesh(size, {{4, 1, 1}}, fusiform(size, 0.3));
+  mesh.elements[1].fibre.axis = -1;
+  mesh.elements[2].fibre.axis = -1;
+  double largest[2];
+  for (const PressureElement element :
+       {PressureElement::continuous_q1, PressureElement::discontinuous_p1})
+    {
+      SolverSettings s = settings();
+      s.pressure       = element;
+      QuasiStaticSolver solver(mesh, default_constants(), s);
+      solver.set_uniform_activation(ActiveState{1.0});
+      solver.solve();
+      const auto values = solver.point_values();
+      std::vector<double> reference(mesh.elements.size()), deformed(mesh.elements.size());
+      for (std::size_t i = 0; i < values.size(); ++i)
+        {
+          const auto &g = solver.gauss_points()[i];
+          reference[g.element] += g.JxW;
+          deformed[g.element] += values[i].stress.J * g.JxW;
+        }
+      double &change = largest[element == PressureElement::discontinuous_p1];
+      change         = 0;
+      for (std::size_t e = 0; e < reference.size(); ++e)
+        change = std::max(change, std::abs(deformed[e] / reference[e] - 1));
+      std::cout << (element == PressureElement::continuous_q1 ? "Q1" : "P1disc")
+                << ": largest relative cell volume change " << change << std::endl;
+    }
+  EXPECT_LT(largest[1], 1e-8);
+  EXPECT_GT(largest[0], 1e-3);
 }
 
 /*
