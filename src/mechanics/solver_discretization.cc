@@ -92,9 +92,10 @@ namespace musculus::mechanics
       for (unsigned int b = 0; b < local_dofs.n_p; ++b)
         {
           const types::global_dof_index dof = geometry[c].dofs[local_dofs.p[b]];
-          if (owned.is_element(dof))
-            converged[dof] = p0 * unit_constant[b];
-          if (unit_constant[b] != 0.0 && owned.is_element(dof))
+          if (!owned.is_element(dof))
+            continue;
+          converged[dof] = p0 * unit_constant[b];
+          if (unit_constant[b] != 0.0)
             owned_constant_pressure.add_index(dof);
         }
     converged.compress(VectorOperation::insert);
