@@ -109,9 +109,8 @@ namespace
    *   cmp, select: phi(z) = |z| < 1e-8 ? 1 + z/2 : expm1(z)/z), corrector with the mean
    *   linearization (mul 8, add 6, div 1, expm1 1, abs, cmp, select);
    * - per explicit state: Euler predictor (mul 1, add 1), Heun corrector (mul 1, add 2);
-   * - per stiff chain of m states: factorization of I - gamma dt J (mul 1 + 5 (m-1), add 1 +
-   *   2 (m-1), div m), two tridiagonal solves (mul 3 (m-1) + 1, add 2 (m-1) each), the stage
-   *   updates (per state mul 1, add 1; then mul 1, add 1; then mul 3, add 2).
+   * - the stiff chains and blocks: their factorization, two solves and stage updates, as
+   *   cell::fast_step_stiff_counts() counts them from the factors fast_step() builds.
    * Loads, stores and the loop over the states are not counted.
    */
   bench::OpCounts fast_step_counts(const CellModel &model, const std::vector<double> &y)
@@ -119,19 +118,16 @@ namespace
     bench::OpCounts c = rhs_counts(model, y, true);
     c += c; // the predictor's and the corrector's rhs
     const auto rush_larsen  = model.rush_larsen_states();
-    const auto chains       = model.stiff_chains();
     std::uint64_t n_rl      = 0;
     std::uint64_t n_chained = 0;
     for (const bool rl : rush_larsen)
       n_rl += rl ? 1 : 0;
-    for (const auto &chain : chains)
-      {
-        const std::uint64_t m = chain.size();
-        n_chained += m;
-        c.mul += 1 + 5 * (m - 1) + 2 * (3 * (m - 1) + 1) + m * (1 + 1 + 3);
-        c.add += 1 + 2 * (m - 1) + 2 * (2 * (m - 1)) + m * (1 + 1 + 2);
-        c.div += m;
-      }
+    for (const auto &chain : model.stiff_chains())
+      n_chained += chain.size();
+    const cell::StiffStepCounts stiff = cell::fast_step_stiff_counts(model);
+    c.mul += stiff.mul;
+    c.add += stiff.add;
+    c.div += stiff.div;
     const std::uint64_t n_explicit = rush_larsen.size() - n_rl - n_chained;
     c.mul += n_rl * (4 + 8) + n_explicit * (1 + 1);
     c.add += n_rl * (2 + 6) + n_explicit * (1 + 2);

@@ -22,6 +22,7 @@ namespace musculus::cell
     unsigned int n = n_states();
     for (const auto &chain : stiff_chains())
       n += 2 * (static_cast<unsigned int>(chain.size()) - 1);
+    n += 2 * static_cast<unsigned int>(stiff_cross_links().size());
     return n;
   }
 } // namespace musculus::cell

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace musculus::cell
@@ -105,7 +106,7 @@ namespace musculus::cell
      * for a state of a stiff chain, the diagonal entry of the chain's stiff Jacobian J (the
      * derivative of the exchanges within the chain only); 0 for the others. Then, chain after
      * chain (in the order of stiff_chains()), for each link j of a chain c: J(c_j, c_{j+1}) and
-     * J(c_{j+1}, c_j).
+     * J(c_{j+1}, c_j); then the cross links' entries (stiff_cross_links()).
      */
     virtual void rhs_batch(double t,
                            const Batch *y,
@@ -129,8 +130,21 @@ namespace musculus::cell
      */
     virtual std::vector<std::vector<unsigned int>> stiff_chains() const { return {}; }
     /**
+     * Stiff linear exchanges between states of the stiff chains that are not links of a chain, as
+     * pairs {p, q} of state indices (Shorten: Ca2+ and Ca-ATP diffusion between V_1 and V_2, which
+     * join the chains Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2 and Ca_2 - Ca_ATP2 into one network with a
+     * cycle). The chains that cross links join are stepped as one block, with a dense LU
+     * factorization of I - gamma dt J instead of the Thomas algorithm. In rhs_batch() their
+     * coefficients follow those of the chains: J(p, q) and J(q, p) for each cross link, in this
+     * order.
+     */
+    virtual std::vector<std::pair<unsigned int, unsigned int>> stiff_cross_links() const
+    {
+      return {};
+    }
+    /**
      * Size of the coefficient array of rhs_batch(): n_states() plus 2 (m - 1) for every chain of m
-     * states.
+     * states, plus 2 for every cross link.
      */
     unsigned int n_linearization_coefficients() const;
 

@@ -42,6 +42,8 @@ namespace musculus::cell
 
     /// Longest stiff chain batch_step() handles.
     constexpr std::size_t max_chain_length = 8;
+    /// Most states of a block of chains joined by cross links that batch_step() handles.
+    constexpr std::size_t max_block_size = 12;
 
     /// How batch_step() integrates a state.
     enum class StateKind : unsigned char
@@ -61,6 +63,92 @@ namespace musculus::cell
       unsigned int first_link; ///< index of J(c_0, c_1) in the coefficient array
       std::vector<Batch> multiplier, inverse_pivot, upper;
     };
+
+    /**
+     * Stiff chains joined by cross links (CellModel::stiff_cross_links()) into one block, and the
+     * LU factors of its dense matrix I - gamma dt J. For an exchange J (non-negative off-diagonal
+     * entries, volume-weighted column sums 0 or negative), the volume-scaled I - gamma dt J is
+     * column diagonally dominant, so Gaussian elimination needs no pivoting.
+     */
+    struct Block
+    {
+      struct Entry
+      {
+        unsigned int row, column, coefficient; ///< position in the block, index in the array a
+      };
+      /// The states in elimination order (minimum degree, so that little fill-in is created).
+      std::vector<unsigned int> states;
+      std::vector<Entry> off_diagonal;
+      /// For each elimination step k, the rows i > k with L_ik != 0 and the columns j > k with
+      /// U_kj != 0 (the pattern of J with the fill-in of the elimination).
+      std::vector<std::vector<unsigned int>> lower, upper;
+      /// L (unit diagonal, not stored) below the diagonal, U above it, 1 / U_jj on it, row-major.
+      std::vector<Batch> lu;
+
+      std::size_t size() const { return states.size(); }
+    };
+
+    /**
+     * Reorders @p block's states by minimum degree (the state with the fewest neighbours not yet
+     * eliminated goes first; ties in the chains' order) and records the symbolic elimination in
+     * that order: where L and U are non-zero, fill-in included. A chain's end states go first, so
+     * a tree has no fill-in and the Shorten block (one cycle) one entry.
+     */
+    void order_for_elimination(Block &block)
+    {
+      const std::size_t m = block.size();
+      std::vector<std::vector<unsigned char>> adjacent(m, std::vector<unsigned char>(m, 0));
+      for (const auto &e : block.off_diagonal)
+        adjacent[e.row][e.column] = adjacent[e.column][e.row] = 1;
+      std::vector<unsigned int> order; // new position -> old position
+      std::vector<bool> eliminated(m, false);
+      for (std::size_t step = 0; step < m; ++step)
+        {
+          std::size_t best = m, best_degree = m + 1;
+          for (std::size_t v = 0; v < m; ++v)
+            if (!eliminated[v])
+              {
+                std::size_t degree = 0;
+                for (std::size_t w = 0; w < m; ++w)
+                  degree += !eliminated[w] && adjacent[v][w] ? 1 : 0;
+                if (degree < best_degree)
+                  {
+                    best        = v;
+                    best_degree = degree;
+                  }
+              }
+          // Eliminating best joins its remaining neighbours (the fill-in).
+          for (std::size_t u = 0; u < m; ++u)
+            for (std::size_t w = 0; w < m; ++w)
+              if (u != w && !eliminated[u] && !eliminated[w] && adjacent[best][u] &&
+                  adjacent[best][w])
+                adjacent[u][w] = 1;
+          eliminated[best] = true;
+          order.push_back(static_cast<unsigned int>(best));
+        }
+      std::vector<unsigned int> position(m), states(m);
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          position[order[k]] = static_cast<unsigned int>(k);
+          states[k]          = block.states[order[k]];
+        }
+      block.states = states;
+      for (auto &e : block.off_diagonal)
+        {
+          e.row    = position[e.row];
+          e.column = position[e.column];
+        }
+      // adjacent now holds the pattern with its fill-in, in the old positions.
+      block.lower.assign(m, {});
+      block.upper.assign(m, {});
+      for (std::size_t k = 0; k < m; ++k)
+        for (std::size_t i = k + 1; i < m; ++i)
+          if (adjacent[order[k]][order[i]])
+            {
+              block.lower[k].push_back(static_cast<unsigned int>(i));
+              block.upper[k].push_back(static_cast<unsigned int>(i));
+            }
+    }
 
     /**
      * Scratch of one batched step: stage values of every state (structure of arrays, one Batch per
@@ -83,30 +171,112 @@ namespace musculus::cell
         for (unsigned int s = 0; s < n_states; ++s)
           if (rush_larsen[s])
             kind[s] = StateKind::rush_larsen;
-        unsigned int link = n_states;
-        for (const auto &states : model.stiff_chains())
+        const std::vector<std::vector<unsigned int>> model_chains = model.stiff_chains();
+        const std::vector<std::pair<unsigned int, unsigned int>> cross_links =
+          model.stiff_cross_links();
+        // The chain of each state, and the chains joined by cross links (union-find).
+        std::vector<int> chain_of(n_states, -1);
+        for (std::size_t c = 0; c < model_chains.size(); ++c)
+          for (const unsigned int s : model_chains[c])
+            chain_of[s] = static_cast<int>(c);
+        std::vector<std::size_t> root(model_chains.size());
+        for (std::size_t c = 0; c < root.size(); ++c)
+          root[c] = c;
+        const auto find = [&root](std::size_t c) {
+          while (root[c] != c)
+            c = root[c];
+          return c;
+        };
+        for (const auto &[p, q] : cross_links)
           {
+            if (p >= n_states || q >= n_states || chain_of[p] < 0 || chain_of[q] < 0)
+              throw SolverError("cell model '" + model.name() +
+                                "' has a cross link between states that are not in its stiff "
+                                "chains");
+            root[find(static_cast<std::size_t>(chain_of[p]))] =
+              find(static_cast<std::size_t>(chain_of[q]));
+          }
+        std::vector<bool> joined(model_chains.size(), false);
+        for (const auto &link : cross_links)
+          joined[find(static_cast<std::size_t>(chain_of[link.first]))] = true;
+
+        unsigned int link = n_states;
+        std::vector<unsigned int> first_link(model_chains.size());
+        for (std::size_t c = 0; c < model_chains.size(); ++c)
+          {
+            const std::vector<unsigned int> &states = model_chains[c];
             // batch_step() solves a chain in a fixed-size scratch array.
             if (states.size() < 2 || states.size() > max_chain_length)
               throw SolverError("cell model '" + model.name() + "' has a stiff chain of " +
                                 std::to_string(states.size()) + " states (2 to " +
                                 std::to_string(max_chain_length) + " supported)");
-            Chain c;
-            c.states     = states;
-            c.first_link = link;
+            first_link[c] = link;
             link += 2 * (static_cast<unsigned int>(states.size()) - 1);
-            c.multiplier.resize(states.size());
-            c.inverse_pivot.resize(states.size());
-            c.upper.resize(states.size());
             for (const unsigned int s : states)
               kind[s] = StateKind::chain;
-            chains.push_back(std::move(c));
+            if (joined[find(c)])
+              continue;
+            Chain chain;
+            chain.states     = states;
+            chain.first_link = first_link[c];
+            chain.multiplier.resize(states.size());
+            chain.inverse_pivot.resize(states.size());
+            chain.upper.resize(states.size());
+            chains.push_back(std::move(chain));
+          }
+
+        // Each group of joined chains: one block, its chains' states in order, the chains' links
+        // and the cross links as its off-diagonal entries.
+        std::vector<unsigned int> position(n_states, 0);
+        for (std::size_t group = 0; group < model_chains.size(); ++group)
+          {
+            if (find(group) != group || !joined[group])
+              continue;
+            Block block;
+            for (std::size_t c = 0; c < model_chains.size(); ++c)
+              if (find(c) == group)
+                {
+                  const auto &states = model_chains[c];
+                  for (std::size_t j = 0; j < states.size(); ++j)
+                    {
+                      position[states[j]] = static_cast<unsigned int>(block.states.size());
+                      block.states.push_back(states[j]);
+                      if (j > 0)
+                        {
+                          const unsigned int r = position[states[j - 1]], q = position[states[j]];
+                          const unsigned int k =
+                            first_link[c] + 2 * static_cast<unsigned int>(j - 1);
+                          block.off_diagonal.push_back({r, q, k});
+                          block.off_diagonal.push_back({q, r, k + 1});
+                        }
+                    }
+                }
+            unsigned int cross = link;
+            for (const auto &[p, q] : cross_links)
+              {
+                if (find(static_cast<std::size_t>(chain_of[p])) == group)
+                  {
+                    block.off_diagonal.push_back({position[p], position[q], cross});
+                    block.off_diagonal.push_back({position[q], position[p], cross + 1});
+                  }
+                cross += 2;
+              }
+            const std::size_t m = block.size();
+            if (m > max_block_size)
+              throw SolverError("cell model '" + model.name() + "' has a block of " +
+                                std::to_string(m) +
+                                " stiff states joined by cross links (at most " +
+                                std::to_string(max_block_size) + " supported)");
+            order_for_elimination(block);
+            block.lu.resize(m * m);
+            blocks.push_back(std::move(block));
           }
       }
 
       unsigned int n_states;
       std::vector<StateKind> kind;
       std::vector<Chain> chains;
+      std::vector<Block> blocks;
       std::vector<Batch> y0, y1, f0, f1, k1, a0, a1;
     };
 
@@ -136,6 +306,96 @@ namespace musculus::cell
       x[m - 1] *= chain.inverse_pivot[m - 1];
       for (std::size_t j = m - 1; j-- > 0;)
         x[j] = (x[j] - chain.upper[j] * x[j + 1]) * chain.inverse_pivot[j];
+    }
+
+    /// Factorizes I - gamma_dt J of @p block (LU without pivoting), J from the coefficients @p a.
+    inline void factorize(Block &block, const Batch *a, const double gamma_dt)
+    {
+      const std::size_t m = block.size();
+      Batch *lu           = block.lu.data();
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          lu[k * m + k] = 1.0 - gamma_dt * a[block.states[k]];
+          // Only the fill-in positions need a zero: every other entry is set below or never read.
+          for (const unsigned int i : block.lower[k])
+            lu[i * m + k] = lu[k * m + i] = Batch(0.0);
+        }
+      for (const auto &e : block.off_diagonal)
+        lu[e.row * m + e.column] = -gamma_dt * a[e.coefficient];
+      for (std::size_t k = 0; k < m; ++k)
+        {
+          const Batch inverse_pivot = 1.0 / lu[k * m + k];
+          lu[k * m + k]             = inverse_pivot;
+          for (const unsigned int i : block.lower[k])
+            {
+              const Batch multiplier = lu[i * m + k] * inverse_pivot;
+              lu[i * m + k]          = multiplier;
+              for (const unsigned int j : block.upper[k])
+                lu[i * m + j] -= multiplier * lu[k * m + j];
+            }
+        }
+    }
+
+    /// Solves (I - gamma dt J) x = b on @p block (factorized) in place: @p x holds b on entry.
+    inline void solve(const Block &block, Batch *x)
+    {
+      const std::size_t m = block.size();
+      const Batch *lu     = block.lu.data();
+      for (std::size_t k = 0; k < m; ++k)
+        for (const unsigned int i : block.lower[k])
+          x[i] -= lu[i * m + k] * x[k];
+      for (std::size_t k = m; k-- > 0;)
+        {
+          for (const unsigned int j : block.upper[k])
+            x[k] -= lu[k * m + j] * x[j];
+          x[k] *= lu[k * m + k];
+        }
+    }
+
+    /// Largest scratch of the stiff solves.
+    constexpr std::size_t max_stiff_size = std::max(max_chain_length, max_block_size);
+
+    /// Stage 1 of the stiff states of @p parts (chains or blocks): k1 and the predictor y1.
+    template <typename Part>
+    void predict_stiff(std::vector<Part> &parts,
+                       StepWorkspace &ws,
+                       const double dt,
+                       const double gamma_dt)
+    {
+      Batch x[max_stiff_size];
+      for (Part &part : parts)
+        {
+          const std::size_t m = part.states.size();
+          factorize(part, ws.a0.data(), gamma_dt);
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f0[part.states[j]];
+          solve(part, x);
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              ws.k1[part.states[j]] = x[j];
+              ws.y1[part.states[j]] = ws.y0[part.states[j]] + dt * x[j];
+            }
+        }
+    }
+
+    /// Stage 2 of the stiff states of @p parts: the ROS2 result, left in ws.f1 (no longer needed
+    /// for these states; y1 is still read by the other states' corrector).
+    template <typename Part>
+    void correct_stiff(const std::vector<Part> &parts, StepWorkspace &ws, const double dt)
+    {
+      Batch x[max_stiff_size];
+      for (const Part &part : parts)
+        {
+          const std::size_t m = part.states.size();
+          for (std::size_t j = 0; j < m; ++j)
+            x[j] = ws.f1[part.states[j]] - 2.0 * ws.k1[part.states[j]];
+          solve(part, x);
+          for (std::size_t j = 0; j < m; ++j)
+            {
+              const unsigned int s = part.states[j];
+              ws.f1[s]             = ws.y0[s] + dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
+            }
+        }
     }
 
     /**
@@ -185,38 +445,16 @@ namespace musculus::cell
           ws.y1[s] = ws.y0[s] + dt * phi(ws.a0[s] * dt) * ws.f0[s];
         else if (ws.kind[s] == StateKind::explicit_step)
           ws.y1[s] = ws.y0[s] + dt * ws.f0[s];
-      Batch x[max_chain_length];
-      for (Chain &chain : ws.chains)
-        {
-          const std::size_t m = chain.states.size();
-          factorize(chain, ws.a0.data(), (euler ? 1.0 : ros2_gamma) * dt);
-          for (std::size_t j = 0; j < m; ++j)
-            x[j] = ws.f0[chain.states[j]];
-          solve(chain, x);
-          for (std::size_t j = 0; j < m; ++j)
-            {
-              ws.k1[chain.states[j]] = x[j];
-              ws.y1[chain.states[j]] = ws.y0[chain.states[j]] + dt * x[j];
-            }
-        }
+      const double gamma_dt = (euler ? 1.0 : ros2_gamma) * dt;
+      predict_stiff(ws.chains, ws, dt, gamma_dt);
+      predict_stiff(ws.blocks, ws, dt, gamma_dt);
       if (euler)
         return;
 
       // Stage 2: the corrector.
       model.rhs_batch(t_mid, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
-      for (const Chain &chain : ws.chains)
-        {
-          const std::size_t m = chain.states.size();
-          for (std::size_t j = 0; j < m; ++j)
-            x[j] = ws.f1[chain.states[j]] - 2.0 * ws.k1[chain.states[j]];
-          solve(chain, x);
-          // Stored in f1, no longer needed for these states (y1 is still read below).
-          for (std::size_t j = 0; j < m; ++j)
-            {
-              const unsigned int s = chain.states[j];
-              ws.f1[s]             = ws.y0[s] + dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
-            }
-        }
+      correct_stiff(ws.chains, ws, dt);
+      correct_stiff(ws.blocks, ws, dt);
       for (unsigned int s = 0; s < n; ++s)
         if (ws.kind[s] == StateKind::rush_larsen)
           {
@@ -300,6 +538,46 @@ namespace musculus::cell
     }
 
   } // namespace
+
+  StiffStepCounts fast_step_stiff_counts(const CellModel &model)
+  {
+    const StepWorkspace ws(model);
+    StiffStepCounts c;
+    for (const Chain &chain : ws.chains)
+      {
+        // factorize(): per link mul 5, add 2, and per state one division; its first pivot mul 1,
+        // add 1. solve(), twice: per link mul 3, add 2, and the last pivot mul 1.
+        const std::uint64_t m = chain.states.size();
+        c.mul += 1 + 5 * (m - 1) + 2 * (3 * (m - 1) + 1);
+        c.add += 1 + 2 * (m - 1) + 2 * (2 * (m - 1));
+        c.div += m;
+      }
+    for (const Block &block : ws.blocks)
+      {
+        // factorize(): per state mul 1, add 1 (diagonal) and a division (pivot); per entry of J mul
+        // 1; per elimination step k and row i of L mul 1, and per column of U mul 1, add 1.
+        // solve(), twice: per entry of L and of U mul 1, add 1, and per state mul 1 (the inverse
+        // pivot).
+        const std::uint64_t m = block.size();
+        c.mul += m + block.off_diagonal.size() + 2 * m;
+        c.add += m;
+        c.div += m;
+        for (std::size_t k = 0; k < m; ++k)
+          {
+            const std::uint64_t l = block.lower[k].size(), u = block.upper[k].size();
+            c.mul += l * (1 + u) + 2 * (l + u);
+            c.add += l * u + 2 * (l + u);
+          }
+      }
+    // The stage updates of every stiff state: y1 = y0 + dt k1 (mul 1, add 1); f1 - 2 k1 (mul 1,
+    // add 1); y0 + dt (1.5 k1 + 0.5 k2) (mul 3, add 2).
+    std::uint64_t n_stiff = 0;
+    for (const StateKind kind : ws.kind)
+      n_stiff += kind == StateKind::chain ? 1 : 0;
+    c.mul += 5 * n_stiff;
+    c.add += 4 * n_stiff;
+    return c;
+  }
 
   void fast_step(const CellModel &model,
                  const double t,

@@ -3,6 +3,7 @@
 #include "cell/cell_model.h"
 
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -78,6 +79,18 @@ namespace musculus::cell
                  double *states,
                  const double *i_app,
                  FastScheme scheme = default_fast_scheme);
+
+  /// Arithmetic of the linearly implicit part of one fast step (rush-larsen-heun), per node.
+  struct StiffStepCounts
+  {
+    std::uint64_t mul = 0, add = 0, div = 0;
+  };
+  /**
+   * What the stiff chains and blocks of @p model cost in one fast step (rush-larsen-heun), counted
+   * from the factors fast_step() builds: the factorization of I - gamma dt J, two solves and the
+   * stage updates of their states (for the roofline benchmark).
+   */
+  StiffStepCounts fast_step_stiff_counts(const CellModel &model);
 
   /**
    * fast_step() with its scratch kept between calls, for callers that step often (a fibre takes

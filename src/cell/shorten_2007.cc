@@ -34,7 +34,15 @@ namespace musculus::cell
     using St = ShortenState;
     return {{St::Ca_ATP1, St::Ca_1, St::Ca_SR1, St::Ca_SR2},
             {St::Ca_2, St::Ca_ATP2},
-            {St::Mg1, St::Mg2}};
+            {St::Mg1, St::Mg2},
+            {St::ATP1, St::ATP2},
+            {St::Mg_ATP1, St::Mg_ATP2}};
+  }
+
+  std::vector<std::pair<unsigned int, unsigned int>> shorten_stiff_cross_links()
+  {
+    using St = ShortenState;
+    return {{St::Ca_1, St::Ca_2}, {St::Ca_ATP1, St::Ca_ATP2}};
   }
 
 
@@ -64,5 +72,10 @@ namespace musculus::cell
   std::vector<std::vector<unsigned int>> ShortenModel::stiff_chains() const
   {
     return shorten_stiff_chains();
+  }
+
+  std::vector<std::pair<unsigned int, unsigned int>> ShortenModel::stiff_cross_links() const
+  {
+    return shorten_stiff_cross_links();
   }
 } // namespace musculus::cell

@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 /**
@@ -243,12 +244,12 @@ namespace musculus::cell
    * @param[in]  i_app  applied current (uA/cm^2, depolarizing when positive): it takes the place of
    * the CellML's stimulus I_HH in \f$ I_{ionic,s} = \dots - I_{HH} \f$
    * @param[out] dydt   dy/dt, 56 values (per ms)
-   * @param[out] a      if not null (n_states + 10 entries): for the states of
+   * @param[out] a      if not null (n_states + 18 entries): for the states of
    *                    shorten_rush_larsen_states(), the coefficient \f$ a_s = \partial f_s /
    *                    \partial y_s \f$ (f_s is affine in y_s for these states); for the states of
    *                    shorten_stiff_chains(), the diagonal of the chains' stiff Jacobian; 0 for
-   *                    the others; then the off-diagonal entries of the chains (see
-   *                    CellModel::rhs_batch)
+   *                    the others; then the off-diagonal entries of the chains and of the cross
+   *                    links (see CellModel::rhs_batch)
    */
   template <typename Number>
   void shorten_2007_rhs(const ShortenParameters &prm,
@@ -263,9 +264,18 @@ namespace musculus::cell
    * The stiff chains of Shorten 2007 (CellModel::stiff_chains): Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2
    * (ATP binding k_CATP_on ATP1 = 120/ms; RyR release and leak between V_1 and the terminal
    * cisterna V_SR1 = 4.3e-4 um^3, up to 1e5/ms during release; SR diffusion tau_SR_R / V_SR1 =
-   * 1745/ms), Ca_2 - Ca_ATP2 (ATP binding) and Mg1 - Mg2 (Mg2+ diffusion, tau_Mg / V_1 = 183/ms).
+   * 1745/ms), Ca_2 - Ca_ATP2 (ATP binding), and the diffusion between V_1 and V_2 of Mg2+ (Mg1 -
+   * Mg2, tau_Mg / V_1 = 183/ms), ATP (ATP1 - ATP2, tau_ATP / V_1 = 46/ms) and Mg-ATP (Mg_ATP1 -
+   * Mg_ATP2, 46/ms).
    */
   std::vector<std::vector<unsigned int>> shorten_stiff_chains();
+  /**
+   * The cross links of Shorten 2007 (CellModel::stiff_cross_links): the diffusion between V_1 and
+   * V_2 of Ca2+ (Ca_1 - Ca_2, tau_R / V_1 = 91/ms) and of Ca-ATP (Ca_ATP1 - Ca_ATP2, 46/ms). They
+   * join the first two chains into one block of six states, the Ca2+ network of the myoplasm and
+   * the SR.
+   */
+  std::vector<std::pair<unsigned int, unsigned int>> shorten_stiff_cross_links();
 
   /**
    * Shorten 2007 behind the CellModel interface: "shorten-fast" (published fast-twitch set and
@@ -310,6 +320,7 @@ namespace musculus::cell
                    Batch *a = nullptr) const override;
     std::vector<bool> rush_larsen_states() const override;
     std::vector<std::vector<unsigned int>> stiff_chains() const override;
+    std::vector<std::pair<unsigned int, unsigned int>> stiff_cross_links() const override;
 
     /// The parameter set, by field (read-only; set parameters by name with set_parameter()).
     const ShortenParameters &parameters() const { return prm; }

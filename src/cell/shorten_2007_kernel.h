@@ -359,23 +359,28 @@ namespace musculus::cell
     a[St::O_4] = -4.0 * f * k_Cm - k_Lm * f_4;
     // The stiff chains (shorten_stiff_chains): the Jacobian of the exchanges within each chain
     // only, so that the chain's linearly implicit step conserves Ca2+ (volume-weighted column sums
-    // of J are zero). The non-stiff terms of these states (Ca2+ diffusion V_1 -> V_2 91/ms,
-    // parvalbumin, troponin, SERCA of V_2, ...) are left to the explicit part.
+    // of J are zero). With the cross links the first two chains form one block, the Ca2+ network
+    // with the diffusion V_1 <-> V_2 of Ca2+ (91/ms) and Ca-ATP. The non-stiff terms of these
+    // states (parvalbumin, troponin, SERCA of V_2, ...) are left to the explicit part.
     const Number d_SERCA_1  = prm.nu_SR * prm.K_SR / ((Ca_1 + prm.K_SR) * (Ca_1 + prm.K_SR));
     const Number exchange_1 = prm.i2 * O_sum + prm.L_e; // release + leak, V_1 <-> V_SR1
     const Number binding_1  = prm.k_CATP_on * ATP1;
     const Number binding_2  = prm.k_CATP_on * ATP2;
-    a[St::Ca_ATP1]          = Number(-prm.k_CATP_off);
-    a[St::Ca_1]             = -(exchange_1 + d_SERCA_1) / V_1 - binding_1;
+    a[St::Ca_ATP1]          = Number(-prm.k_CATP_off - prm.tau_ATP / V_1);
+    a[St::Ca_1]             = -(exchange_1 + d_SERCA_1 + prm.tau_R) / V_1 - binding_1;
     a[St::Ca_SR1]           = -(exchange_1 + prm.tau_SR_R) / V_SR1;
     a[St::Ca_SR2]           = Number(-prm.tau_SR_R / V_SR2);
-    a[St::Ca_2]             = -binding_2;
-    a[St::Ca_ATP2]          = Number(-prm.k_CATP_off);
-    // Mg2+ diffusion between V_1 and V_2 (tau_Mg / V_1 = 183/ms, the fastest explicit mode left:
-    // Heun's step would be bounded by 2 / 186 ms).
-    a[St::Mg1]   = Number(-prm.tau_Mg / V_1);
-    a[St::Mg2]   = Number(-prm.tau_Mg / V_2);
-    Number *link = a + St::n_states;
+    a[St::Ca_2]             = -prm.tau_R / V_2 - binding_2;
+    a[St::Ca_ATP2]          = Number(-prm.k_CATP_off - prm.tau_ATP / V_2);
+    // Diffusion between V_1 and V_2 of Mg2+ (tau_Mg / V_1 = 183/ms), ATP and Mg-ATP (tau_ATP / V_1
+    // = 46/ms): explicit, Heun's step would be bounded by 2 / 186 ms and 2 / 46 ms.
+    a[St::Mg1]     = Number(-prm.tau_Mg / V_1);
+    a[St::Mg2]     = Number(-prm.tau_Mg / V_2);
+    a[St::ATP1]    = Number(-prm.tau_ATP / V_1);
+    a[St::ATP2]    = Number(-prm.tau_ATP / V_2);
+    a[St::Mg_ATP1] = Number(-prm.tau_ATP / V_1);
+    a[St::Mg_ATP2] = Number(-prm.tau_ATP / V_2);
+    Number *link   = a + St::n_states;
     // Chain Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2: J(c_j, c_j+1), J(c_j+1, c_j) for each link.
     link[0] = binding_1;
     link[1] = Number(prm.k_CATP_off);
@@ -389,5 +394,15 @@ namespace musculus::cell
     // Chain Mg1 - Mg2.
     link[8] = Number(prm.tau_Mg / V_1);
     link[9] = Number(prm.tau_Mg / V_2);
+    // Chains ATP1 - ATP2 and Mg_ATP1 - Mg_ATP2.
+    link[10] = Number(prm.tau_ATP / V_1);
+    link[11] = Number(prm.tau_ATP / V_2);
+    link[12] = Number(prm.tau_ATP / V_1);
+    link[13] = Number(prm.tau_ATP / V_2);
+    // Cross links (shorten_stiff_cross_links): Ca_1 - Ca_2 and Ca_ATP1 - Ca_ATP2, J(p, q), J(q, p).
+    link[14] = Number(prm.tau_R / V_1);
+    link[15] = Number(prm.tau_R / V_2);
+    link[16] = Number(prm.tau_ATP / V_1);
+    link[17] = Number(prm.tau_ATP / V_2);
   }
 } // namespace musculus::cell

@@ -282,9 +282,15 @@ namespace musculus::fiber
     const double *V              = state(v_index);
     while (t < t_end - 1e-12)
       {
-        const double edge    = next_stimulus_edge(t);
-        const bool quiescent = !stimulus_on(t) && last_max_slope < num.rest_threshold &&
-                               edge >= t + num.rest_time_step && num.rest_time_step > num.time_step;
+        const double edge = next_stimulus_edge(t);
+        // No pulse within the next rest step, with stimulus_overlaps()' tolerance: at a t rounded
+        // to just below a firing (0.47999999999999998 for a firing at 0.48), stimulus_on(t) is
+        // false and next_stimulus_edge() skips the pulse's start, and the fibre took one rest step
+        // into the pulse instead of splitting steps (2.5 mV apart at the stimulated nodes 0.01 ms
+        // later, against the same fibre advanced in increments ending at the firing).
+        const bool quiescent = !stimulus_overlaps(t, t + num.rest_time_step) &&
+                               last_max_slope < num.rest_threshold &&
+                               num.rest_time_step > num.time_step;
         double h = num.time_step;
         if (quiescent)
           {

@@ -162,8 +162,9 @@ namespace musculus::fiber
         "Cell step of the quiescent parts of a fibre (ms): blocks of 32 nodes whose max "
         "|dV/dt| is below Rest threshold and that carry no stimulus take their cell steps "
         "this long (the diffusion keeps Time step), and a wholly quiescent fibre takes "
-        "splitting steps this long. Equal to Time step switches it off. Half the stability "
-        "bound of the explicit part of Shorten's scheme (src/fiber/README.md).");
+        "splitting steps this long. Equal to Time step switches it off. The default keeps a "
+        "fibre's mean A_2 within 1e-3 of its peak of the fibre without latent blocks; Shorten's "
+        "scheme is stable at rest up to about 0.1 ms (src/fiber/README.md).");
       prm.declare_entry(
         "Rest threshold",
         entry_text(defaults.numerics.rest_threshold),

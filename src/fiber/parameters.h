@@ -84,8 +84,9 @@ namespace musculus::fiber
     /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
     std::string cell_scheme = "rush-larsen-heun";
     /// Cell step of quiescent blocks, splitting step of a quiescent fibre (ms); equal to time_step
-    /// switches both off.
-    double rest_time_step = 0.01;
+    /// switches both off. 0.04: 1e-3 of the A_2 peak in a fibre, within the stability bound of the
+    /// cell scheme at rest (0.12 ms) since the Ca2+ network is implicit (src/fiber/README.md).
+    double rest_time_step = 0.04;
     /// A block or fibre is quiescent when no stimulus is near and max |dV/dt| is below this
     /// (mV/ms).
     double rest_threshold = 5;

@@ -242,34 +242,45 @@ TEST(CellModel, RushLarsenCoefficientsAreDiagonalDerivatives)
     }
 }
 
-// If this fails, the stiff chains of Shorten 2007 are not what the fast scheme's linearly implicit
-// step assumes: each off-diagonal entry J(c_j, c_k) must be the derivative d f_cj / d y_ck (central
-// difference), each diagonal entry must lie between the full derivative and 0 (it keeps only the
-// exchanges within the chain), and J must conserve Ca2+: the volume-weighted column sums are 0
-// (else the step would create or destroy Ca2+ at every step and A_2 would drift), and Mg2+
-// likewise.
+// If this fails, the stiff chains and cross links of Shorten 2007 are not what the fast scheme's
+// linearly implicit step assumes: each off-diagonal entry J(p, q) must be the derivative d f_p /
+// d y_q (central difference), each diagonal entry must lie between the full derivative and 0 (it
+// keeps only the exchanges within the network), and J must conserve Ca2+: the volume-weighted
+// column sums are 0 (else the step would create or destroy Ca2+ at every step and A_2 would
+// drift), and Mg2+, ATP and Mg-ATP likewise.
 TEST(CellModel, StiffChainJacobian)
 {
+  using St = ShortenState;
   for (const std::string name : {"shorten-fast", "shorten-slow"})
     {
       auto model           = make_cell_model(name);
       const unsigned int n = model->n_states();
       const auto chains    = model->stiff_chains();
-      ASSERT_EQ(chains.size(), 3u);
-      ASSERT_EQ(model->n_linearization_coefficients(), n + 10);
+      const auto cross     = model->stiff_cross_links();
+      ASSERT_EQ(chains.size(), 5u);
+      ASSERT_EQ(cross.size(), 2u);
+      ASSERT_EQ(model->n_linearization_coefficients(), n + 18);
       // Compartment volumes of shorten_2007_rhs (um^3).
       const double section = M_PI * std::pow(model->parameter("R_R"), 2);
       const double L_x     = model->parameter("L_x");
       const double V_1 = 0.01 * 0.95 * L_x * section, V_2 = 0.99 * 0.95 * L_x * section;
       const double V_SR1 = 0.01 * 0.05 * L_x * section, V_SR2 = 0.99 * 0.05 * L_x * section;
-      std::map<unsigned int, double> volume = {{ShortenState::Ca_ATP1, V_1},
-                                               {ShortenState::Ca_1, V_1},
-                                               {ShortenState::Ca_SR1, V_SR1},
-                                               {ShortenState::Ca_SR2, V_SR2},
-                                               {ShortenState::Ca_2, V_2},
-                                               {ShortenState::Ca_ATP2, V_2},
-                                               {ShortenState::Mg1, V_1},
-                                               {ShortenState::Mg2, V_2}};
+      const std::map<unsigned int, double> volume = {{St::Ca_ATP1, V_1},
+                                                     {St::Ca_1, V_1},
+                                                     {St::Ca_SR1, V_SR1},
+                                                     {St::Ca_SR2, V_SR2},
+                                                     {St::Ca_2, V_2},
+                                                     {St::Ca_ATP2, V_2},
+                                                     {St::Mg1, V_1},
+                                                     {St::Mg2, V_2},
+                                                     {St::ATP1, V_1},
+                                                     {St::ATP2, V_2},
+                                                     {St::Mg_ATP1, V_1},
+                                                     {St::Mg_ATP2, V_2}};
+      std::vector<unsigned int> stiff;
+      for (const auto &chain : chains)
+        stiff.insert(stiff.end(), chain.begin(), chain.end());
+      ASSERT_EQ(stiff.size(), volume.size());
       for (const auto &state : twitch_states(*model))
         {
           std::vector<Batch> y(n), f(n), a(model->n_linearization_coefficients());
@@ -285,39 +296,45 @@ TEST(CellModel, StiffChainJacobian)
             model->rhs(0.0, ym.data(), 0.0, fm.data());
             return (fp[row] - fm[row]) / (2 * h);
           };
+          // J over the model's states, from the diagonal, the chains' links and the cross links.
+          std::map<std::pair<unsigned int, unsigned int>, double> J;
+          for (const unsigned int s : stiff)
+            J[{s, s}] = a[s].get(0);
           unsigned int link = n;
           for (const auto &chain : chains)
+            for (std::size_t j = 0; j + 1 < chain.size(); ++j, link += 2)
+              {
+                J[{chain[j], chain[j + 1]}] = a[link].get(0);
+                J[{chain[j + 1], chain[j]}] = a[link + 1].get(0);
+              }
+          for (const auto &[p, q] : cross)
             {
-              const std::size_t m = chain.size();
-              // J as a dense m x m matrix.
-              std::vector<std::vector<double>> J(m, std::vector<double>(m, 0.0));
-              for (std::size_t j = 0; j < m; ++j)
-                J[j][j] = a[chain[j]].get(0);
-              for (std::size_t j = 0; j + 1 < m; ++j, link += 2)
-                {
-                  J[j][j + 1] = a[link].get(0);
-                  J[j + 1][j] = a[link + 1].get(0);
-                  for (const auto &[r, c] : {std::pair{j, j + 1}, std::pair{j + 1, j}})
-                    EXPECT_TRUE(approx(J[r][c], derivative(chain[r], chain[c]), 1e-6, 1e-5))
-                      << name << " J(" << model->state_info()[chain[r]].name << ", "
-                      << model->state_info()[chain[c]].name << ")";
-                }
-              for (std::size_t j = 0; j < m; ++j)
-                {
-                  const double full = derivative(chain[j], chain[j]);
-                  EXPECT_LE(J[j][j], 0.0);
-                  EXPECT_GE(J[j][j], full * (1 + 1e-6) - 1e-9)
-                    << name << " " << model->state_info()[chain[j]].name;
-                  double column_sum = 0, column_scale = 0;
-                  for (std::size_t r = 0; r < m; ++r)
-                    {
-                      column_sum += volume.at(chain[r]) * J[r][j];
-                      column_scale += std::abs(volume.at(chain[r]) * J[r][j]);
-                    }
-                  EXPECT_LE(std::abs(column_sum), 1e-12 * column_scale)
-                    << name << " column " << model->state_info()[chain[j]].name;
-                }
+              J[{p, q}] = a[link].get(0);
+              J[{q, p}] = a[link + 1].get(0);
+              link += 2;
             }
+          ASSERT_EQ(link, model->n_linearization_coefficients());
+          std::map<unsigned int, double> column_sum, column_scale;
+          for (const auto &[entry, value] : J)
+            {
+              const auto [r, c] = entry;
+              if (r != c)
+                EXPECT_TRUE(approx(value, derivative(r, c), 1e-6, 1e-5))
+                  << name << " J(" << model->state_info()[r].name << ", "
+                  << model->state_info()[c].name << ")";
+              else
+                {
+                  const double full = derivative(r, r);
+                  EXPECT_LE(value, 0.0);
+                  EXPECT_GE(value, full * (1 + 1e-6) - 1e-9)
+                    << name << " " << model->state_info()[r].name;
+                }
+              column_sum[c] += volume.at(r) * value;
+              column_scale[c] += std::abs(volume.at(r) * value);
+            }
+          for (const unsigned int c : stiff)
+            EXPECT_LE(std::abs(column_sum[c]), 1e-12 * column_scale[c])
+              << name << " column " << model->state_info()[c].name;
         }
     }
 }

@@ -14,6 +14,7 @@
 #include "cell/shorten_2007.h"
 #include "cell_test_support.h"
 
+#include <iostream>
 #include <map>
 
 using namespace musculus;
@@ -130,6 +131,52 @@ TEST(FastScheme, StableAtTwiceTheDefaultStep)
             EXPECT_LE(e.max_dA_2_relative, 2e-3) << name;
           }
       }
+}
+
+// If this fails, the implicit Ca2+ network no longer lifts the explicit bound of the fast scheme.
+// With the diffusion V_1 <-> V_2 of Ca2+, Ca-ATP, ATP and Mg-ATP in the linearly implicit part
+// (the cross links and the two diffusion chains of Shorten 2007), a twitch at 0.04 ms, 16 times
+// the default step, must give finite states and A_2 within 5e-3 of CVODE's peak [measured 2.3e-3
+// fast, 1.1e-3 slow]. With those exchanges explicit the scheme gave NaN at 0.04 ms for both types
+// (the explicit mode Ca2+ diffusion with ATP binding, about -100/ms, bounded the step near 0.02).
+TEST(FastScheme, StableAtSixteenTimesTheDefaultStep)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      TwitchErrors e{};
+      EXPECT_NO_THROW(e = twitch_errors(name, 16 * default_fast_dt)) << name;
+      EXPECT_LE(e.max_dA_2_relative, 5e-3) << name;
+    }
+}
+
+// If this fails, a cell at rest no longer takes 0.1 ms steps, the quiescent step that the implicit
+// Ca2+ network allows (the stiffest explicit mode left at rest is the crossbridge cycle A_1 - D_2,
+// about -17/ms, Heun's bound 2/17 = 0.12 ms). From the steady rest state, no stimulus, 1 s at 0.1
+// ms must follow CVODE within 1e-4 of each state's scale [measured: see below]. With the Ca2+
+// diffusion explicit, the fast type diverged at 0.1 ms and the slow type at 0.04 ms.
+TEST(FastScheme, RestStepsOfATenthOfAMillisecond)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      auto model                  = make_cell_model(name);
+      const std::vector<double> y = rest_state(*model, RestStateChoice());
+      CvodeOptions options;
+      options.relative_tolerance = 1e-10;
+      options.absolute_tolerance = 1e-12;
+      CvodeIntegrator cvode(options);
+      RushLarsenIntegrator fast(0.1);
+      std::vector<double> y_ref = y, y_fast = y;
+      cvode.advance(*model, 0.0, 1000.0, 0.0, y_ref);
+      EXPECT_NO_THROW(fast.advance(*model, 0.0, 1000.0, 0.0, y_fast)) << name;
+      double worst = 0;
+      for (unsigned int s = 0; s < model->n_states(); ++s)
+        {
+          const double error = std::abs(y_fast[s] - y_ref[s]) / (std::abs(y_ref[s]) + 1e-3);
+          worst              = std::max(worst, error);
+          EXPECT_LE(error, 1e-4) << name << " " << model->state_info()[s].name;
+        }
+      std::cout << name << ": largest relative deviation at 0.1 ms " << worst << "\n";
+    }
 }
 
 // If this fails, the fast scheme does not follow the model at rest: from the relaxed state

@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,41 @@ namespace
     return {rios_stern, calcium, magnesium, atp};
   }
 } // namespace
+
+// If this fails, the fast step no longer conserves Ca2+ and Mg2+ (volume-weighted sums over the
+// free, bound and SR states), step by step through a twitch at 0.04 ms, 16 times the default step,
+// where the linearly implicit block of the Ca2+ network (a dense LU over six states with a cycle)
+// carries the largest exchanges. Each step must keep both sums to 1e-12 relative (round-off): an
+// LU entry at the wrong position, or a block Jacobian whose volume-weighted column sums are not 0,
+// moves Ca2+ at every step. Not asserted, because the scheme does not conserve them exactly: the
+// Rios–Stern sum (each of its states takes its own exponential step; 3.9e-5 in the first step,
+// 4e-10 at rest) and total ATP (ATP1 is not linked to Ca_ATP1 in the implicit part, so the
+// W-method keeps it only to its truncation error; 2.8e-6 in the first step, 3e-9 later).
+TEST(SteadyState, FastStepKeepsTheConservedSumsAtLongSteps)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      const auto model_ptr  = make_cell_model(name);
+      const auto &model     = dynamic_cast<const ShortenModel &>(*model_ptr);
+      std::vector<double> y = model.initial_state();
+      std::vector<double> i_app(1, 0.0);
+      double worst = 0;
+      for (int k = 0; k < 2500; ++k)
+        {
+          // The stimulus of the first 0.52 ms starts an action potential and the Ca2+ release.
+          i_app[0]                         = k < 13 ? 150.0 : 0.0;
+          const std::vector<double> before = conserved_sums(model, y);
+          fast_step(model, k * 0.04, 0.04, 1, 1, y.data(), i_app.data());
+          const std::vector<double> after = conserved_sums(model, y);
+          for (const std::size_t q : {1, 2}) // Ca2+, Mg2+
+            worst = std::max(worst, std::abs(after[q] - before[q]) / std::abs(before[q]));
+        }
+      EXPECT_LE(worst, 1e-12) << name;
+      EXPECT_GT(*std::max_element(y.begin(), y.end()), 0.0);
+      std::cout << name << ": largest relative change of a conserved sum in one step " << worst
+                << "\n";
+    }
+}
 
 // If this fails, the rest state is not steady: from it, without stimulus, some state of the system
 // it is the steady state of (the model with its slow K+/Na+ pools held, see ion_pool_states) moves

@@ -4,6 +4,7 @@
  */
 #include "approx.h"
 #include "coupling/coupled_run_support.h"
+#include "fiber/parameters.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -81,9 +82,9 @@ namespace
               s["parameters"]["A2_rest_uM"]["fast"].get<double>())
       << "the tetanus must reach more A_2 than rest";
     // The fibres' work: every splitting step of a node is active (one cell step), latent (a
-    // share of a catch-up step of Rest time step = 2 splitting steps) or uniform (the fibre as
-    // one cell). So the cell steps lie between the active steps plus half the latent ones and the
-    // active plus latent ones; the quick run has all three kinds.
+    // share of a catch-up step of Rest time step = 8 splitting steps) or uniform (the fibre as
+    // one cell). So the cell steps lie between the active steps plus an eighth of the latent ones
+    // and the active plus latent ones; the quick run has all three kinds.
     const auto &work     = s["fibre_work"];
     const double all     = work["node_splitting_steps"].get<double>(),
                  latent  = work["latent_node_steps"].get<double>(),
@@ -93,7 +94,8 @@ namespace
     EXPECT_GT(uniform, 0.0);
     const double active = all - latent - uniform;
     EXPECT_GT(active, 0.1 * all);
-    EXPECT_GE(cell, active + 0.5 * latent);
+    const musculus::fiber::NumericalSettings numerics;
+    EXPECT_GE(cell, active + numerics.time_step / numerics.rest_time_step * latent);
     EXPECT_LE(cell, active + latent + uniform);
     EXPECT_EQ(work["since"].get<std::string>(), "start");
   }
@@ -161,7 +163,10 @@ namespace
         for (const std::size_t a2 : {2, 10})
           if (!std::isnan(rows[k][a2 + 6]))
             {
-              EXPECT_GE(rows[k][a2 + 6], rows[k][a2] * (1 - 1e-12)) << "t = " << rows[k][0];
+              // At the first firing (t = 5 ms) the recruited fibres' A_2 has not risen yet, and
+              // their nodes stepped at the splitting step lie 1.3e-12 below the latent ones (the
+              // rest drift's truncation error at 0.04 ms).
+              EXPECT_GE(rows[k][a2 + 6], rows[k][a2] * (1 - 1e-10)) << "t = " << rows[k][0];
             }
         fast_peak = std::max(fast_peak, rows[k][10]);
         EXPECT_GT(rows[k][3], 0.0) << "K_t";

@@ -73,13 +73,14 @@ TEST(ShortenFibre, CellStepStableDuringPropagation)
 // Latent blocks (Rest time step > Time step: quiescent blocks of 32 nodes take cell steps of Rest
 // time step) follow the fibre that steps every node at every splitting step: a 16 mm fibre, two
 // firings 20 ms apart, 40 ms in the coupled driver's 1 ms increments, both types. Measured (fast /
-// slow): max |A_2 - A_2 full| 6.1e-5 / 3.9e-5 of the peak, CV within 1e-7 / 1.1e-6, V within
-// 3e-4 / 5e-4 mV at the end; 60 % / 45 % of the node-steps latent, 0.64 / 0.74 times the cell
-// node-steps. Wrong if a latent block never caught up its reaction time or caught up the wrong
-// length (A_2 and V would lag by up to 20 ms of recovery), if a block stayed latent as the action
-// potential arrived (without the wake-up next to an upstroke, Rest threshold 5 gave double
-// upstrokes at block boundaries and CV 3.14 instead of 1.89 m/s for the second firing), or if
-// blocks were never latent.
+// slow) at Rest time step 0.04 ms: max |A_2 - A_2 full| 8.5e-4 / 2.4e-4 of the peak (6.1e-5 /
+// 3.9e-5 at the former 0.01 ms, which the explicit Ca2+ diffusion bounded), CV within 1e-7 /
+// 1.1e-6, V within 3e-4 / 5e-4 mV at the end (at 0.01 ms); 60 % / 45 % of the node-steps latent,
+// 0.64 / 0.74 times the cell node-steps (at 0.01 ms). Wrong if a latent block never caught up its
+// reaction time or caught up the wrong length (A_2 and V would lag by up to 20 ms of recovery), if
+// a block stayed latent as the action potential arrived (without the wake-up next to an upstroke,
+// Rest threshold 5 gave double upstrokes at block boundaries and CV 3.14 instead of 1.89 m/s for
+// the second firing), or if blocks were never latent.
 TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
 {
   for (const std::string type : {"fast", "slow"})
@@ -103,7 +104,7 @@ TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
             }
         }
       EXPECT_TRUE(every_node_fired(a, 2)) << type;
-      EXPECT_LT(max_diff, 2e-4 * peak) << type;
+      EXPECT_LT(max_diff, 2e-3 * peak) << type;
       for (unsigned int event = 0; event < 2; ++event)
         EXPECT_TRUE(
           approx(a.conduction_velocity(event).mean(), b.conduction_velocity(event).mean(), 0, 1e-5))
@@ -118,27 +119,33 @@ TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
     }
 }
 
-// Advancing in increments gives the solution of one call (the coupled driver advances fibres in
-// increments): 0.05 ms increments accumulate to t = 0.49999999999999994 before a firing at 0.5 ms.
-// Wrong (found so) if the uniform shortcut skipped the part of a pulse that starts within rounding
-// of the increment's start (the AP started 0.08 ms late), or if the upstroke detection after the
+// Advancing in increments ending on the grid of Rest time step gives the solution of one call (the
+// coupled driver advances fibres in increments of 1 ms, and the firings lie on its ends): 0.04 ms
+// increments end at a firing at 0.48 ms, which the one call reaches at t = 0.47999999999999998.
+// Wrong (found so) if a fibre rounded to just below a firing took a rest step into the pulse
+// (2.5 mV apart at the stimulated nodes 0.01 ms later; the quiescence test missed a pulse starting
+// within rounding), if the uniform shortcut skipped the part of a pulse that starts within
+// rounding of the increment's start (0.05 ms increments accumulated to 0.49999999999999994 before
+// a firing at 0.5 ms; the AP started 0.08 ms late), or if the upstroke detection after the
 // shortcut interpolated towards a stale sample (the midpoint's activation came out at 0.29 ms,
 // before its stimulus).
 TEST(ShortenFibre, AdvanceInIncrementsEqualsOneCall)
 {
   Fibre once = shorten_fibre("fast", 8, 8), in_steps = shorten_fibre("fast", 8, 8);
+  const double increment = FibreParameters().numerics.rest_time_step;
+  ASSERT_EQ(increment, 0.04);
   for (Fibre *f : {&once, &in_steps})
-    f->set_firing_times({0.5});
+    f->set_firing_times({12 * increment});
   once.advance(3);
-  for (int k = 1; k <= 60; ++k)
-    in_steps.advance(k * 0.05);
+  for (int k = 1; k <= 75; ++k)
+    in_steps.advance(k * increment);
   const auto a = once.activation_times(), b = in_steps.activation_times();
   for (unsigned int i = 0; i < once.n_nodes(); ++i)
     {
       // Nodes inside the stimulated region may count the stimulus's own rise as a first upstroke.
       ASSERT_EQ(a[i].size(), b[i].size()) << "node " << i;
       ASSERT_GE(a[i].size(), 1u) << "node " << i;
-      EXPECT_GT(b[i][0], 0.5) << "node " << i;
+      EXPECT_GT(b[i][0], 12 * increment) << "node " << i;
       for (std::size_t k = 0; k < a[i].size(); ++k)
         EXPECT_TRUE(approx(a[i][k], b[i][k], 1e-9)) << "node " << i;
       EXPECT_TRUE(approx(once.membrane_potential(i), in_steps.membrane_potential(i), 1e-9))
