@@ -79,9 +79,10 @@ namespace musculus::cell
       /// The states in elimination order (minimum degree, so that little fill-in is created).
       std::vector<unsigned int> states;
       std::vector<Entry> off_diagonal;
-      /// For each elimination step k, the rows i > k with L_ik != 0 and the columns j > k with
-      /// U_kj != 0 (the pattern of J with the fill-in of the elimination).
-      std::vector<std::vector<unsigned int>> lower, upper;
+      /// For each elimination step k, the positions i > k where L_ik and U_ki are non-zero (the
+      /// pattern of J with the fill-in of the elimination; symmetric, since every exchange enters
+      /// J in both directions).
+      std::vector<std::vector<unsigned int>> later;
       /// L (unit diagonal, not stored) below the diagonal, U above it, 1 / U_jj on it, row-major.
       std::vector<Batch> lu;
 
@@ -139,15 +140,11 @@ namespace musculus::cell
           e.column = position[e.column];
         }
       // adjacent now holds the pattern with its fill-in, in the old positions.
-      block.lower.assign(m, {});
-      block.upper.assign(m, {});
+      block.later.assign(m, {});
       for (std::size_t k = 0; k < m; ++k)
         for (std::size_t i = k + 1; i < m; ++i)
           if (adjacent[order[k]][order[i]])
-            {
-              block.lower[k].push_back(static_cast<unsigned int>(i));
-              block.upper[k].push_back(static_cast<unsigned int>(i));
-            }
+            block.later[k].push_back(static_cast<unsigned int>(i));
     }
 
     /**
@@ -317,7 +314,7 @@ namespace musculus::cell
         {
           lu[k * m + k] = 1.0 - gamma_dt * a[block.states[k]];
           // Only the fill-in positions need a zero: every other entry is set below or never read.
-          for (const unsigned int i : block.lower[k])
+          for (const unsigned int i : block.later[k])
             lu[i * m + k] = lu[k * m + i] = Batch(0.0);
         }
       for (const auto &e : block.off_diagonal)
@@ -326,11 +323,11 @@ namespace musculus::cell
         {
           const Batch inverse_pivot = 1.0 / lu[k * m + k];
           lu[k * m + k]             = inverse_pivot;
-          for (const unsigned int i : block.lower[k])
+          for (const unsigned int i : block.later[k])
             {
               const Batch multiplier = lu[i * m + k] * inverse_pivot;
               lu[i * m + k]          = multiplier;
-              for (const unsigned int j : block.upper[k])
+              for (const unsigned int j : block.later[k])
                 lu[i * m + j] -= multiplier * lu[k * m + j];
             }
         }
@@ -342,11 +339,11 @@ namespace musculus::cell
       const std::size_t m = block.size();
       const Batch *lu     = block.lu.data();
       for (std::size_t k = 0; k < m; ++k)
-        for (const unsigned int i : block.lower[k])
+        for (const unsigned int i : block.later[k])
           x[i] -= lu[i * m + k] * x[k];
       for (std::size_t k = m; k-- > 0;)
         {
-          for (const unsigned int j : block.upper[k])
+          for (const unsigned int j : block.later[k])
             x[k] -= lu[k * m + j] * x[j];
           x[k] *= lu[k * m + k];
         }
@@ -564,9 +561,9 @@ namespace musculus::cell
         c.div += m;
         for (std::size_t k = 0; k < m; ++k)
           {
-            const std::uint64_t l = block.lower[k].size(), u = block.upper[k].size();
-            c.mul += l * (1 + u) + 2 * (l + u);
-            c.add += l * u + 2 * (l + u);
+            const std::uint64_t l = block.later[k].size();
+            c.mul += l * (1 + l) + 4 * l;
+            c.add += l * l + 4 * l;
           }
       }
     // The stage updates of every stiff state: y1 = y0 + dt k1 (mul 1, add 1); f1 - 2 k1 (mul 1,

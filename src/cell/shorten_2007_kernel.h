@@ -373,7 +373,7 @@ namespace musculus::cell
     a[St::Ca_2]             = -prm.tau_R / V_2 - binding_2;
     a[St::Ca_ATP2]          = Number(-prm.k_CATP_off - prm.tau_ATP / V_2);
     // Diffusion between V_1 and V_2 of Mg2+ (tau_Mg / V_1 = 183/ms), ATP and Mg-ATP (tau_ATP / V_1
-    // = 46/ms): explicit, Heun's step would be bounded by 2 / 186 ms and 2 / 46 ms.
+    // = 46/ms), three chains: explicit, they would bound Heun's step by 2 / 186 ms and 2 / 46 ms.
     a[St::Mg1]     = Number(-prm.tau_Mg / V_1);
     a[St::Mg2]     = Number(-prm.tau_Mg / V_2);
     a[St::ATP1]    = Number(-prm.tau_ATP / V_1);
