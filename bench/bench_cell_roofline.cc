@@ -83,8 +83,12 @@ namespace
     const N i_app(0.0);
     bench::op_counts() = bench::OpCounts();
     if (const auto *shorten = dynamic_cast<const ShortenModel *>(&model))
-      shorten_2007_rhs<N>(
-        shorten->parameters(), yc.data(), i_app, dydt.data(), coefficients ? a.data() : nullptr);
+      shorten_2007_rhs<N>(shorten->parameters(),
+                          ShortenReciprocals(shorten->parameters()),
+                          yc.data(),
+                          i_app,
+                          dydt.data(),
+                          coefficients ? a.data() : nullptr);
     else if (const auto *hh = dynamic_cast<const HodgkinHuxleyModel *>(&model))
       hodgkin_huxley_rhs<N>(
         hh->parameters(), yc.data(), i_app, dydt.data(), coefficients ? a.data() : nullptr);

@@ -35,9 +35,10 @@ namespace musculus::app
       std::string mesh_file;
       std::string output_dir;
       std::string resume_dir;
-      double stop_at = -1;
-      bool no_plot   = false;
-      bool quiet     = false;
+      double stop_at        = -1;
+      bool no_plot          = false;
+      bool quiet            = false;
+      bool serial_mechanics = false;
     };
 
     /// Set by SIGINT (Ctrl-C), SIGTERM or SIGUSR1 (what batch schedulers send before a time
@@ -125,14 +126,15 @@ namespace musculus::app
       const AllParameters all = options.parameters.read();
 
       coupling::RunOptions run;
-      run.output_dir     = options.output_dir;
-      run.mesh_file      = options.mesh_file;
-      run.parameter_file = options.parameters.filename;
-      run.resume         = resume;
-      run.log            = options.quiet || !root ? nullptr : &std::cout;
-      run.progress       = !options.quiet && root;
-      run.stop           = &stop_requested;
-      run.stop_at        = options.stop_at;
+      run.output_dir        = options.output_dir;
+      run.mesh_file         = options.mesh_file;
+      run.parameter_file    = options.parameters.filename;
+      run.resume            = resume;
+      run.log               = options.quiet || !root ? nullptr : &std::cout;
+      run.progress          = !options.quiet && root;
+      run.stop              = &stop_requested;
+      run.stop_at           = options.stop_at;
+      run.overlap_mechanics = !options.serial_mechanics;
       if (!options.no_plot && root)
         run.plot_command = io::plotting_python() + " " +
                            io::shell_quote(io::tools_directory() + "/plot_run.py") + " " +
@@ -206,6 +208,10 @@ namespace musculus::app
                         "Stop (with a checkpoint) at this simulated time (ms)");
     command->add_flag("--no-plot", options->no_plot, "Do not draw run.png");
     command->add_flag("--quiet,-q", options->quiet, "No progress or set-up messages");
+    command->add_flag("--serial-mechanics",
+                      options->serial_mechanics,
+                      "Solve the mechanics of each step in turn, not beside the next step's "
+                      "fibres on their threads (the default; the same outputs)");
     // Every error of the run, on any process, reaches every process (coupling/collective.h).
     command->callback(
       [options]() { coupling::collectively(MPI_COMM_WORLD, [&] { run_coupled(*options); }); });

@@ -81,10 +81,16 @@ namespace musculus::cell::math
    * removable singularity at d = 0 replaced by the expansion \f$ K (1 + u/2) \f$, u = d/K.
    */
   template <typename Number>
+  Number linoid(const Number &d, const double K, const double inverse_K)
+  {
+    const Number u = d * inverse_K;
+    return select_small(u, singularity_threshold, K * (1.0 + 0.5 * u), d / (1.0 - exp(-u)));
+  }
+  /// linoid() with the reciprocal of K computed here.
+  template <typename Number>
   Number linoid(const Number &d, const double K)
   {
-    const Number u = d / K;
-    return select_small(u, singularity_threshold, K * (1.0 + 0.5 * u), d / (1.0 - exp(-u)));
+    return linoid(d, K, 1.0 / K);
   }
 
   /**

@@ -8,15 +8,62 @@
 namespace musculus::cell
 {
   template void shorten_2007_rhs<double>(const ShortenParameters &,
+                                         const ShortenReciprocals &,
                                          const double *,
                                          const double &,
                                          double *,
                                          double *);
   template void shorten_2007_rhs<Batch>(const ShortenParameters &,
+                                        const ShortenReciprocals &,
                                         const Batch *,
                                         const Batch &,
                                         Batch *,
                                         Batch *);
+
+  ShortenVolumes::ShortenVolumes(const ShortenParameters &prm)
+  {
+    const double cross_section = M_PI * prm.R_R * prm.R_R;
+    const double V_o           = 0.95 * prm.L_x * cross_section; // myoplasm
+    const double V_SR          = 0.05 * prm.L_x * cross_section; // sarcoplasmic reticulum
+    V_1                        = 0.01 * V_o;  // myoplasm near the terminal cisternae
+    V_2                        = 0.99 * V_o;  // bulk myoplasm
+    V_SR1                      = 0.01 * V_SR; // terminal cisternae
+    V_SR2                      = 0.99 * V_SR; // longitudinal SR
+  }
+
+  ShortenReciprocals::ShortenReciprocals(const ShortenParameters &prm)
+  {
+    C_m       = 1.0 / prm.C_m;
+    gam       = 1.0 / prm.gam;
+    R_a       = 1.0 / prm.R_a;
+    F_tsi     = 1.0 / (1000.0 * prm.FF * prm.tsi);
+    F_tsi2    = 1.0 / (1000.0 * prm.FF * prm.tsi2);
+    F_tsi3    = 1.0 / (1000.0 * prm.FF * prm.tsi3);
+    tau_K     = 1.0 / prm.tau_K;
+    tau_K2    = 1.0 / prm.tau_K2;
+    tau_Na    = 1.0 / prm.tau_Na;
+    tau_Na2   = 1.0 / prm.tau_Na2;
+    A_a       = 1.0 / prm.A_a;
+    K_K       = 1.0 / prm.K_K;
+    K_alpha_n = 1.0 / prm.K_alpha_n;
+    K_beta_n  = 1.0 / prm.K_beta_n;
+    A_h_K_inf = 1.0 / prm.A_h_K_inf;
+    K_alpha_h = 1.0 / prm.K_alpha_h;
+    K_beta_h  = 1.0 / prm.K_beta_h;
+    K_alpha_m = 1.0 / prm.K_alpha_m;
+    K_beta_m  = 1.0 / prm.K_beta_m;
+    A_S_inf   = 1.0 / prm.A_S_inf;
+    f         = 1.0 / prm.f;
+    f_2       = f * f;
+    f_3       = f_2 * f;
+    f_4       = f_3 * f;
+    eight_K   = 1.0 / (8.0 * prm.K);
+    const ShortenVolumes volumes(prm);
+    V_1   = 1.0 / volumes.V_1;
+    V_2   = 1.0 / volumes.V_2;
+    V_SR1 = 1.0 / volumes.V_SR1;
+    V_SR2 = 1.0 / volumes.V_SR2;
+  }
 
   std::vector<bool> shorten_rush_larsen_states()
   {
@@ -48,7 +95,7 @@ namespace musculus::cell
 
   void ShortenModel::rhs(const double t, const double *y, const double i_app, double *dydt) const
   {
-    shorten_2007_rhs<double>(prm, y, i_app + own_stimulus_current(t), dydt, nullptr);
+    shorten_2007_rhs<double>(prm, inverse, y, i_app + own_stimulus_current(t), dydt, nullptr);
   }
 
   void ShortenModel::rhs_batch(const double t,
@@ -59,9 +106,9 @@ namespace musculus::cell
   {
     const double i_own = own_stimulus_current(t);
     if (i_own == 0.0)
-      shorten_2007_rhs<Batch>(prm, y, i_app, dydt, a);
+      shorten_2007_rhs<Batch>(prm, inverse, y, i_app, dydt, a);
     else
-      shorten_2007_rhs<Batch>(prm, y, i_app + Batch(i_own), dydt, a);
+      shorten_2007_rhs<Batch>(prm, inverse, y, i_app + Batch(i_own), dydt, a);
   }
 
   std::vector<bool> ShortenModel::rush_larsen_states() const

@@ -236,10 +236,41 @@ namespace musculus::cell
   };
 
   /**
+   * The compartment volumes of the Razumova part of Shorten 2007 (um^3): the myoplasm (95 % of a
+   * half-sarcomere cylinder of radius R_R and length L_x) and the SR (5 %), each split 1 : 99 into
+   * the part near the terminal cisternae (1: V_1, V_SR1) and the bulk (2: V_2, V_SR2).
+   */
+  struct ShortenVolumes
+  {
+    explicit ShortenVolumes(const ShortenParameters &prm);
+    double V_1, V_2, V_SR1, V_SR2;
+  };
+
+  /**
+   * The reciprocals of what shorten_2007_rhs() divides by among the parameters and the volumes,
+   * each named as its divisor (so `x * inverse.C_m` is x / C_m). The batched kernel is bound by its
+   * divisions (src/cell/README.md, "Kernel against the machine's peak"), and a division by a
+   * parameter is a multiplication by a reciprocal computed once per parameter set, here.
+   */
+  struct ShortenReciprocals
+  {
+    explicit ShortenReciprocals(const ShortenParameters &prm);
+    // wal_environment and the channels
+    double C_m, gam, R_a, F_tsi, F_tsi2, F_tsi3, tau_K, tau_K2, tau_Na, tau_Na2;
+    double A_a, K_K, K_alpha_n, K_beta_n, A_h_K_inf, K_alpha_h, K_beta_h, K_alpha_m, K_beta_m,
+      A_S_inf;
+    // sternrios: f, f^2, f^3, f^4 and 8 K
+    double f, f_2, f_3, f_4, eight_K;
+    // razumova: the compartment volumes
+    double V_1, V_2, V_SR1, V_SR2;
+  };
+
+  /**
    * The right-hand side of Shorten 2007, written once for `double` (one cell) and for cell::Batch
    * (one cell per lane), grouped by CellML component.
    *
    * @param[in]  prm    parameters
+   * @param[in]  inverse the reciprocals of the divisors among them (ShortenReciprocals(prm))
    * @param[in]  y      the 56 states (ShortenState order)
    * @param[in]  i_app  applied current (uA/cm^2, depolarizing when positive): it takes the place of
    * the CellML's stimulus I_HH in \f$ I_{ionic,s} = \dots - I_{HH} \f$
@@ -253,6 +284,7 @@ namespace musculus::cell
    */
   template <typename Number>
   void shorten_2007_rhs(const ShortenParameters &prm,
+                        const ShortenReciprocals &inverse,
                         const Number *y,
                         const Number &i_app,
                         Number *dydt,
@@ -329,5 +361,6 @@ namespace musculus::cell
   private:
     FibreType type;
     ShortenParameters prm;
+    ShortenReciprocals inverse; ///< of prm, renewed by set_parameter()
   };
 } // namespace musculus::cell

@@ -15,6 +15,7 @@ namespace musculus::cell
 {
   template <typename Number>
   void shorten_2007_rhs(const ShortenParameters &prm,
+                        const ShortenReciprocals &inverse,
                         const Number *y,
                         const Number &i_app,
                         Number *dydt,
@@ -55,11 +56,15 @@ namespace musculus::cell
     // The Nernst potentials E_K = (RT/F) ln(K_e/K_i), E_K_t = (RT/F) ln(K_t/K_i) enter only through
     // exp(+-F E_K / RT) and exp(-del F E_K / RT), so the logarithms are kept instead:
     // Cl_i = 156.5 / (5 + exp(-F E_K / RT)) with exp(-F E_K / RT) = K_i / K_e exactly.
-    const Number log_K_e_over_K_i = log(K_e / K_i);
-    const Number log_K_t_over_K_i = log(K_t / K_i);
-    const Number Cl_i             = 156.5 / (5.0 + K_i / K_e);
+    // Divisions by parameters are multiplications by their reciprocals (ShortenReciprocals), and
+    // each quotient of states is formed once.
+    const Number K_i_over_K_e     = K_i / K_e;
+    const Number K_i_over_K_t     = K_i / K_t;
+    const Number log_K_e_over_K_i = -log(K_i_over_K_e);
+    const Number log_K_t_over_K_i = -log(K_i_over_K_t);
+    const Number Cl_i             = 156.5 / (5.0 + K_i_over_K_e);
     const Number Cl_o             = 156.5 - 5.0 * Cl_i;
-    const Number Cl_i_t           = 156.5 / (5.0 + K_i / K_t);
+    const Number Cl_i_t           = 156.5 / (5.0 + K_i_over_K_t);
     const Number Cl_o_t           = 156.5 - 5.0 * Cl_i_t;
 
     // z = -F v / RT for the cation fluxes J_K, J_Na; the Cl- flux has +F v / RT.
@@ -76,10 +81,10 @@ namespace musculus::cell
 
     // ---- sarco_Cl_channel
     // ----------------------------------------------------------------------------
-    const Number a_Cl   = 1.0 / (1.0 + exp((vS - prm.V_a) / prm.A_a));
+    const Number a_Cl   = 1.0 / (1.0 + exp((vS - prm.V_a) * inverse.A_a));
     const Number a_Cl_2 = a_Cl * a_Cl;
     const Number g_Cl   = prm.g_Cl_bar * (a_Cl_2 * a_Cl_2);
-    const Number I_Cl   = g_Cl * (J_Cl / 45.0);
+    const Number I_Cl   = g_Cl * (J_Cl * (1.0 / 45.0));
 
     // ---- sarco_IR_channel (inward rectifier)
     // ------------------------------------------------------- K_R = K_e exp(-del E_K F / RT) = K_e
@@ -88,36 +93,40 @@ namespace musculus::cell
     const Number K_R_2    = K_R * K_R;
     const Number g_IR_bar = prm.G_K * (K_R_2 / (prm.K_K + K_R_2));
     const double S_i_2    = prm.S_i * prm.S_i;
-    const Number y_IR     = 1.0 - 1.0 / (1.0 + (prm.K_S * (1.0 + K_R_2 / prm.K_K)) /
-                                             (S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vS)));
-    const Number g_IR     = g_IR_bar * y_IR;
-    const Number I_IR     = g_IR * math::heaviside(J_K) * (J_K / 50.0);
+    // y = 1 - 1 / (1 + X / Y) = X / (X + Y), one division.
+    const Number X_IR = prm.K_S * (1.0 + K_R_2 * inverse.K_K);
+    const Number y_IR = X_IR / (X_IR + S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vS));
+    const Number g_IR = g_IR_bar * y_IR;
+    const Number I_IR = g_IR * math::heaviside(J_K) * (J_K * (1.0 / 50.0));
 
     // ---- sarco_DR_channel (delayed rectifier)
     // ------------------------------------------------------
-    const Number alpha_n = prm.alpha_n_bar * math::linoid(vS - prm.V_n, prm.K_alpha_n);
-    const Number beta_n  = prm.beta_n_bar * exp(-(vS - prm.V_n) / prm.K_beta_n);
-    const Number h_K_inf = 1.0 / (1.0 + exp((vS - prm.V_h_K_inf) / prm.A_h_K_inf));
-    const Number tau_h_K = 1000.0 * exp(-(vS + 40.0) / 25.75);
-    const Number n_2     = n * n;
-    const Number g_DR    = prm.g_K_bar * (n_2 * n_2) * h_K;
-    const Number I_DR    = g_DR * (J_K / 50.0);
+    const Number alpha_n =
+      prm.alpha_n_bar * math::linoid(vS - prm.V_n, prm.K_alpha_n, inverse.K_alpha_n);
+    const Number beta_n  = prm.beta_n_bar * exp(-(vS - prm.V_n) * inverse.K_beta_n);
+    const Number h_K_inf = 1.0 / (1.0 + exp((vS - prm.V_h_K_inf) * inverse.A_h_K_inf));
+    // 1 / tau_h_K, tau_h_K = 1000 ms exp(-(vS + 40) / 25.75).
+    const Number rate_h_K = 0.001 * exp((vS + 40.0) * (1.0 / 25.75));
+    const Number n_2      = n * n;
+    const Number g_DR     = prm.g_K_bar * (n_2 * n_2) * h_K;
+    const Number I_DR     = g_DR * (J_K * (1.0 / 50.0));
 
     // ---- sarco_Na_channel
     // --------------------------------------------------------------------------
-    const Number alpha_h = prm.alpha_h_bar * exp(-(vS - prm.V_h) / prm.K_alpha_h);
-    const Number beta_h  = prm.beta_h_bar / (1.0 + exp(-(vS - prm.V_h) / prm.K_beta_h));
-    const Number alpha_m = prm.alpha_m_bar * math::linoid(vS - prm.V_m, prm.K_alpha_m);
-    const Number beta_m  = prm.beta_m_bar * exp(-(vS - prm.V_m) / prm.K_beta_m);
-    const Number S_inf   = 1.0 / (1.0 + exp((vS - prm.V_S_inf) / prm.A_S_inf));
-    const Number u_S     = (vS + prm.V_tau) / 100.0;
-    const Number tau_S   = 8571.0 / (0.2 + 5.65 * (u_S * u_S));
-    const Number g_Na    = prm.g_Na_bar * (m * m * m) * h * S;
-    const Number I_Na    = g_Na * (J_Na / 75.0);
+    const Number alpha_h = prm.alpha_h_bar * exp(-(vS - prm.V_h) * inverse.K_alpha_h);
+    const Number beta_h  = prm.beta_h_bar / (1.0 + exp(-(vS - prm.V_h) * inverse.K_beta_h));
+    const Number alpha_m =
+      prm.alpha_m_bar * math::linoid(vS - prm.V_m, prm.K_alpha_m, inverse.K_alpha_m);
+    const Number beta_m = prm.beta_m_bar * exp(-(vS - prm.V_m) * inverse.K_beta_m);
+    const Number S_inf  = 1.0 / (1.0 + exp((vS - prm.V_S_inf) * inverse.A_S_inf));
+    const Number u_S    = (vS + prm.V_tau) * 0.01;
+    const Number rate_S = (0.2 + 5.65 * (u_S * u_S)) * (1.0 / 8571.0); // 1 / tau_S
+    const Number g_Na   = prm.g_Na_bar * (m * m * m) * h * S;
+    const Number I_Na   = g_Na * (J_Na * (1.0 / 75.0));
 
     // ---- sarco_NaK_channel (Na+/K+ pump)
     // -------------------------------------------------------------
-    const Number sig     = (1.0 / 7.0) * (exp(Na_e / 67.3) - 1.0);
+    const Number sig     = (1.0 / 7.0) * (exp(Na_e * (1.0 / 67.3)) - 1.0);
     const Number f1      = 1.0 / (1.0 + 0.12 * exp(-0.1 * F_over_RT * vS) + 0.04 * sig * exp_z_S);
     const Number pump_K  = 1.0 + prm.K_m_K / K_e;
     const Number pump_Na = 1.0 + prm.K_m_Na / Na_i;
@@ -127,48 +136,50 @@ namespace musculus::cell
 
     // ---- t_Cl_channel
     // --------------------------------------------------------------------------------
-    const Number a_t    = 1.0 / (1.0 + exp((vT - prm.V_a) / prm.A_a));
+    const Number a_t    = 1.0 / (1.0 + exp((vT - prm.V_a) * inverse.A_a));
     const Number a_t_2  = a_t * a_t;
     const Number g_Cl_t = prm.g_Cl_bar * (a_t_2 * a_t_2);
-    const Number I_Cl_t = prm.eta_Cl * g_Cl_t * (J_Cl_t / 45.0);
+    const Number I_Cl_t = prm.eta_Cl * g_Cl_t * (J_Cl_t * (1.0 / 45.0));
 
     // ---- t_IR_channel (no rectification factor here, unlike the sarcolemma: as in the CellML
     // file) ---
     const Number K_R_t      = K_t * exp(-prm.del * log_K_t_over_K_i);
     const Number K_R_t_2    = K_R_t * K_R_t;
     const Number g_IR_bar_t = prm.G_K * (K_R_t_2 / (prm.K_K + K_R_t_2));
-    const Number y_t        = 1.0 - 1.0 / (1.0 + (prm.K_S * (1.0 + K_R_t_2 / prm.K_K)) /
-                                            (S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vT)));
+    const Number X_t        = prm.K_S * (1.0 + K_R_t_2 * inverse.K_K);
+    const Number y_t        = X_t / (X_t + S_i_2 * exp(2.0 * (1.0 - prm.del) * F_over_RT * vT));
     const Number g_IR_t     = g_IR_bar_t * y_t;
-    const Number I_IR_t     = prm.eta_IR * g_IR_t * (J_K_t / 50.0);
+    const Number I_IR_t     = prm.eta_IR * g_IR_t * (J_K_t * (1.0 / 50.0));
 
     // ---- t_DR_channel (the CellML file has tau_h_K_t = 1 ms * exp(...), 1000 times the
     // sarcolemma's
     //      1000 ms * exp(...); kept as published)
     //      --------------------------------------------------------
-    const Number alpha_n_t = prm.alpha_n_bar * math::linoid(vT - prm.V_n, prm.K_alpha_n);
-    const Number beta_n_t  = prm.beta_n_bar * exp(-(vT - prm.V_n) / prm.K_beta_n);
-    const Number h_K_inf_t = 1.0 / (1.0 + exp((vT - prm.V_h_K_inf) / prm.A_h_K_inf));
-    const Number tau_h_K_t = 1.0 * exp(-(vT + 40.0) / 25.75);
-    const Number n_t_2     = n_t * n_t;
-    const Number g_DR_t    = prm.g_K_bar * (n_t_2 * n_t_2) * h_K_t;
-    const Number I_DR_t    = prm.eta_DR * g_DR_t * (J_K_t / 50.0);
+    const Number alpha_n_t =
+      prm.alpha_n_bar * math::linoid(vT - prm.V_n, prm.K_alpha_n, inverse.K_alpha_n);
+    const Number beta_n_t   = prm.beta_n_bar * exp(-(vT - prm.V_n) * inverse.K_beta_n);
+    const Number h_K_inf_t  = 1.0 / (1.0 + exp((vT - prm.V_h_K_inf) * inverse.A_h_K_inf));
+    const Number rate_h_K_t = exp((vT + 40.0) * (1.0 / 25.75)); // 1 / tau_h_K_t
+    const Number n_t_2      = n_t * n_t;
+    const Number g_DR_t     = prm.g_K_bar * (n_t_2 * n_t_2) * h_K_t;
+    const Number I_DR_t     = prm.eta_DR * g_DR_t * (J_K_t * (1.0 / 50.0));
 
     // ---- t_Na_channel
     // --------------------------------------------------------------------------------
-    const Number alpha_h_t = prm.alpha_h_bar * exp(-(vT - prm.V_h) / prm.K_alpha_h);
-    const Number beta_h_t  = prm.beta_h_bar / (1.0 + exp(-(vT - prm.V_h) / prm.K_beta_h));
-    const Number alpha_m_t = prm.alpha_m_bar * math::linoid(vT - prm.V_m, prm.K_alpha_m);
-    const Number beta_m_t  = prm.beta_m_bar * exp(-(vT - prm.V_m) / prm.K_beta_m);
-    const Number S_inf_t   = 1.0 / (1.0 + exp((vT - prm.V_S_inf) / prm.A_S_inf));
-    const Number u_S_t     = (vT + prm.V_tau) / 100.0;
-    const Number tau_S_t   = 8571.0 / (0.2 + 5.65 * (u_S_t * u_S_t));
-    const Number g_Na_t    = prm.g_Na_bar * (m_t * m_t * m_t) * h_t * S_t;
-    const Number I_Na_t    = prm.eta_Na * g_Na_t * (J_Na_t / 75.0);
+    const Number alpha_h_t = prm.alpha_h_bar * exp(-(vT - prm.V_h) * inverse.K_alpha_h);
+    const Number beta_h_t  = prm.beta_h_bar / (1.0 + exp(-(vT - prm.V_h) * inverse.K_beta_h));
+    const Number alpha_m_t =
+      prm.alpha_m_bar * math::linoid(vT - prm.V_m, prm.K_alpha_m, inverse.K_alpha_m);
+    const Number beta_m_t = prm.beta_m_bar * exp(-(vT - prm.V_m) * inverse.K_beta_m);
+    const Number S_inf_t  = 1.0 / (1.0 + exp((vT - prm.V_S_inf) * inverse.A_S_inf));
+    const Number u_S_t    = (vT + prm.V_tau) * 0.01;
+    const Number rate_S_t = (0.2 + 5.65 * (u_S_t * u_S_t)) * (1.0 / 8571.0); // 1 / tau_S_t
+    const Number g_Na_t   = prm.g_Na_bar * (m_t * m_t * m_t) * h_t * S_t;
+    const Number I_Na_t   = prm.eta_Na * g_Na_t * (J_Na_t * (1.0 / 75.0));
 
     // ---- t_NaK_channel
     // -------------------------------------------------------------------------------
-    const Number sig_t = (1.0 / 7.0) * (exp(Na_t / 67.3) - 1.0);
+    const Number sig_t = (1.0 / 7.0) * (exp(Na_t * (1.0 / 67.3)) - 1.0);
     const Number f1_t  = 1.0 / (1.0 + 0.12 * exp(-0.1 * F_over_RT * vT) + 0.04 * sig_t * exp_z_T);
     const Number pump_K_t = 1.0 + prm.K_m_K / K_t;
     const Number I_NaK_bar_t =
@@ -179,88 +190,84 @@ namespace musculus::cell
     // ---------------------------------------------------------- I_T: current from the sarcolemma
     // into the T-tubule through the access resistance R_a (the factor 1000 converts mV / (Ohm cm^2)
     // to uA/cm^2). i_app replaces -I_HH in I_ionic_s.
-    const Number I_T       = 1000.0 * ((vS - vT) / prm.R_a);
+    const Number I_T       = 1000.0 * ((vS - vT) * inverse.R_a);
     const Number I_ionic_s = I_Cl + I_IR + I_DR + I_Na + I_NaK - i_app;
     const Number I_ionic_t = I_Cl_t + I_IR_t + I_DR_t + I_Na_t + I_NaK_t;
-    dydt[St::vS]           = -((I_ionic_s + I_T) / prm.C_m);
-    dydt[St::vT]           = -((I_ionic_t - I_T / prm.gam) / prm.C_m);
+    dydt[St::vS]           = -((I_ionic_s + I_T) * inverse.C_m);
+    dydt[St::vT]           = -((I_ionic_t - I_T * inverse.gam) * inverse.C_m);
 
     // ---- wal_environment: K+ and Na+ in the cytosol (i), T-tubule (t) and interstitium (e)
     // -------------
-    const double F_tsi        = 1000.0 * prm.FF * prm.tsi;
-    const double F_tsi2       = 1000.0 * prm.FF * prm.tsi2;
-    const double F_tsi3       = 1000.0 * prm.FF * prm.tsi3;
     const Number I_K_t_total  = I_IR_t + I_DR_t + prm.I_K_rest - 2.0 * I_NaK_t;
     const Number I_K_s_total  = I_IR + I_DR + prm.I_K_rest - 2.0 * I_NaK;
     const Number I_Na_t_total = I_Na_t + prm.I_Na_rest + 3.0 * I_NaK_t;
     const Number I_Na_s_total = I_Na + prm.I_Na_rest + 3.0 * I_NaK;
-    dydt[St::K_i]             = -prm.f_T * (I_K_t_total / F_tsi) - I_K_s_total / F_tsi2;
-    dydt[St::K_t]             = I_K_t_total / F_tsi - (K_t - K_e) / prm.tau_K;
-    dydt[St::K_e]             = I_K_s_total / F_tsi3 + (K_t - K_e) / prm.tau_K2;
-    dydt[St::Na_i]            = -prm.f_T * (I_Na_t_total / F_tsi) - I_Na_s_total / F_tsi2;
-    dydt[St::Na_t]            = I_Na_t_total / F_tsi - (Na_t - Na_e) / prm.tau_Na;
-    dydt[St::Na_e]            = I_Na_s_total / F_tsi3 + (Na_t - Na_e) / prm.tau_Na2;
+    // inverse.F_tsi = 1 / (1000 F tsi), and so for tsi2, tsi3.
+    dydt[St::K_i]  = -prm.f_T * (I_K_t_total * inverse.F_tsi) - I_K_s_total * inverse.F_tsi2;
+    dydt[St::K_t]  = I_K_t_total * inverse.F_tsi - (K_t - K_e) * inverse.tau_K;
+    dydt[St::K_e]  = I_K_s_total * inverse.F_tsi3 + (K_t - K_e) * inverse.tau_K2;
+    dydt[St::Na_i] = -prm.f_T * (I_Na_t_total * inverse.F_tsi) - I_Na_s_total * inverse.F_tsi2;
+    dydt[St::Na_t] = I_Na_t_total * inverse.F_tsi - (Na_t - Na_e) * inverse.tau_Na;
+    dydt[St::Na_e] = I_Na_s_total * inverse.F_tsi3 + (Na_t - Na_e) * inverse.tau_Na2;
 
     // ---- gating variables (dy/dt = alpha (1 - y) - beta y, or (y_inf - y) / tau)
     // ------------------------
     dydt[St::n]     = alpha_n * (1.0 - n) - beta_n * n;
-    dydt[St::h_K]   = (h_K_inf - h_K) / tau_h_K;
+    dydt[St::h_K]   = (h_K_inf - h_K) * rate_h_K;
     dydt[St::m]     = alpha_m * (1.0 - m) - beta_m * m;
     dydt[St::h]     = alpha_h * (1.0 - h) - beta_h * h;
-    dydt[St::S]     = (S_inf - S) / tau_S;
+    dydt[St::S]     = (S_inf - S) * rate_S;
     dydt[St::n_t]   = alpha_n_t * (1.0 - n_t) - beta_n_t * n_t;
-    dydt[St::h_K_t] = (h_K_inf_t - h_K_t) / tau_h_K_t;
+    dydt[St::h_K_t] = (h_K_inf_t - h_K_t) * rate_h_K_t;
     dydt[St::m_t]   = alpha_m_t * (1.0 - m_t) - beta_m_t * m_t;
     dydt[St::h_t]   = alpha_h_t * (1.0 - h_t) - beta_h_t * h_t;
-    dydt[St::S_t]   = (S_inf_t - S_t) / tau_S_t;
+    dydt[St::S_t]   = (S_inf_t - S_t) * rate_S_t;
 
     // ---- sternrios: Rios–Stern DHPR/RyR gating, driven by the T-tubule potential vT
     // -------------------
     const double f = prm.f, f_2 = f * f, f_3 = f_2 * f, f_4 = f_3 * f;
+    // 1 / f^i
+    const double by_f = inverse.f, by_f_2 = inverse.f_2, by_f_3 = inverse.f_3, by_f_4 = inverse.f_4;
     const double k_L = prm.k_L, k_Lm = prm.k_Lm;
-    const Number exp_C = exp((vT - prm.Vbar) / (8.0 * prm.K));
+    const Number exp_C = exp((vT - prm.Vbar) * inverse.eight_K);
     const Number k_C   = 0.5 * prm.alpha1 * exp_C;
     const Number k_Cm  = 0.5 * prm.alpha1 / exp_C; // = 0.5 alpha1 exp((Vbar - vT) / (8 K))
     dydt[St::C_0]      = -k_L * C_0 + k_Lm * O_0 - 4.0 * k_C * C_0 + k_Cm * C_1;
-    dydt[St::O_0]      = k_L * C_0 - k_Lm * O_0 - 4.0 * k_C * O_0 / f + f * k_Cm * O_1;
-    dydt[St::C_1]      = 4.0 * k_C * C_0 - k_Cm * C_1 - k_L * C_1 / f + f * k_Lm * O_1 -
+    dydt[St::O_0]      = k_L * C_0 - k_Lm * O_0 - 4.0 * k_C * O_0 * by_f + f * k_Cm * O_1;
+    dydt[St::C_1]      = 4.0 * k_C * C_0 - k_Cm * C_1 - k_L * C_1 * by_f + f * k_Lm * O_1 -
                     3.0 * k_C * C_1 + 2.0 * k_Cm * C_2;
-    dydt[St::O_1] = k_L * C_1 / f - k_Lm * f * O_1 + 4.0 * k_C * O_0 / f - f * k_Cm * O_1 -
-                    3.0 * k_C * O_1 / f + 2.0 * f * k_Cm * O_2;
-    dydt[St::C_2] = 3.0 * k_C * C_1 - 2.0 * k_Cm * C_2 - k_L * C_2 / f_2 + f_2 * k_Lm * O_2 -
+    dydt[St::O_1] = k_L * C_1 * by_f - k_Lm * f * O_1 + 4.0 * k_C * O_0 * by_f - f * k_Cm * O_1 -
+                    3.0 * k_C * O_1 * by_f + 2.0 * f * k_Cm * O_2;
+    dydt[St::C_2] = 3.0 * k_C * C_1 - 2.0 * k_Cm * C_2 - k_L * C_2 * by_f_2 + f_2 * k_Lm * O_2 -
                     2.0 * k_C * C_2 + 3.0 * k_Cm * C_3;
-    dydt[St::O_2] = 3.0 * k_C * O_1 / f - 2.0 * f * k_Cm * O_2 + k_L * C_2 / f_2 -
-                    k_Lm * f_2 * O_2 - 2.0 * k_C * O_2 / f + 3.0 * f * k_Cm * O_3;
-    dydt[St::C_3] = 2.0 * k_C * C_2 - 3.0 * k_Cm * C_3 - k_L * C_3 / f_3 + k_Lm * f_3 * O_3 -
+    dydt[St::O_2] = 3.0 * k_C * O_1 * by_f - 2.0 * f * k_Cm * O_2 + k_L * C_2 * by_f_2 -
+                    k_Lm * f_2 * O_2 - 2.0 * k_C * O_2 * by_f + 3.0 * f * k_Cm * O_3;
+    dydt[St::C_3] = 2.0 * k_C * C_2 - 3.0 * k_Cm * C_3 - k_L * C_3 * by_f_3 + k_Lm * f_3 * O_3 -
                     k_C * C_3 + 4.0 * k_Cm * C_4;
-    dydt[St::O_3] = k_L * C_3 / f_3 - k_Lm * f_3 * O_3 + 2.0 * k_C * O_2 / f -
-                    3.0 * k_Cm * f * O_3 - k_C * O_3 / f + 4.0 * f * k_Cm * O_4;
-    dydt[St::C_4] = k_C * C_3 - 4.0 * k_Cm * C_4 - k_L * C_4 / f_4 + k_Lm * f_4 * O_4;
-    dydt[St::O_4] = k_C * O_3 / f - 4.0 * f * k_Cm * O_4 + k_L * C_4 / f_4 - k_Lm * f_4 * O_4;
+    dydt[St::O_3] = k_L * C_3 * by_f_3 - k_Lm * f_3 * O_3 + 2.0 * k_C * O_2 * by_f -
+                    3.0 * k_Cm * f * O_3 - k_C * O_3 * by_f + 4.0 * f * k_Cm * O_4;
+    dydt[St::C_4] = k_C * C_3 - 4.0 * k_Cm * C_4 - k_L * C_4 * by_f_4 + k_Lm * f_4 * O_4;
+    dydt[St::O_4] = k_C * O_3 * by_f - 4.0 * f * k_Cm * O_4 + k_L * C_4 * by_f_4 - k_Lm * f_4 * O_4;
 
-    // ---- razumova: compartment volumes (um^3)
-    // ----------------------------------------------------------
-    const double cross_section = M_PI * prm.R_R * prm.R_R;
-    const double V_o           = 0.95 * prm.L_x * cross_section;
-    const double V_1           = 0.01 * V_o; // myoplasm near the terminal cisternae
-    const double V_2           = 0.99 * V_o; // bulk myoplasm
-    const double V_SR          = 0.05 * prm.L_x * cross_section;
-    const double V_SR1         = 0.01 * V_SR; // terminal cisternae
-    const double V_SR2         = 0.99 * V_SR; // longitudinal SR
+    // ---- razumova: compartment volumes (um^3): ShortenVolumes; the kernel only divides by them
+    // (by_V_1 = 1 * by_V_1, ...).
+    const double by_V_1 = inverse.V_1, by_V_2 = inverse.V_2;
+    const double by_V_SR1 = inverse.V_SR1, by_V_SR2 = inverse.V_SR2;
 
     // ---- razumova: fluxes and binding reactions (uM/ms or uM um^3/ms)
     // --------------------------------
     const Number T_0_unclamped = prm.T_tot - Ca_T_2 - Ca_CaT2 - D_0 - D_1 - D_2 - A_1 - A_2;
     const Number T_0 = prm.clamp_free_troponin ? math::positive_part(T_0_unclamped) : T_0_unclamped;
 
-    const Number O_sum    = O_0 + O_1 + O_2 + O_3 + O_4;
-    const Number release  = prm.i2 * O_sum * (Ca_SR1 - Ca_1); // RyR release into V_1
-    const Number SERCA_1  = prm.nu_SR * (Ca_1 / (Ca_1 + prm.K_SR));
-    const Number SERCA_2  = prm.nu_SR * (Ca_2 / (Ca_2 + prm.K_SR));
-    const Number leak_1   = prm.L_e * (Ca_SR1 - Ca_1);
-    const Number leak_2   = prm.L_e * (Ca_SR2 - Ca_2);
-    const Number Ca_diff  = prm.tau_R * (Ca_1 - Ca_2);
-    const Number SR_diff  = prm.tau_SR_R * (Ca_SR1 - Ca_SR2);
+    const Number O_sum        = O_0 + O_1 + O_2 + O_3 + O_4;
+    const Number release      = prm.i2 * O_sum * (Ca_SR1 - Ca_1); // RyR release into V_1
+    const Number by_Ca_1_K_SR = 1.0 / (Ca_1 + prm.K_SR); // also in d SERCA_1 / d Ca_1 below
+    const Number SERCA_1      = prm.nu_SR * (Ca_1 * by_Ca_1_K_SR);
+    const Number SERCA_2      = prm.nu_SR * (Ca_2 / (Ca_2 + prm.K_SR));
+    const Number leak_1       = prm.L_e * (Ca_SR1 - Ca_1);
+    const Number leak_2       = prm.L_e * (Ca_SR2 - Ca_2);
+    const Number Ca_diff      = prm.tau_R * (Ca_1 - Ca_2);
+    const Number SR_diff      = prm.tau_SR_R * (Ca_SR1 - Ca_SR2);
     const Number parv_Ca1 = prm.k_P_on * Ca_1 * (prm.P_tot - Ca_P1 - Mg_P1) - prm.k_P_off * Ca_P1;
     const Number parv_Ca2 = prm.k_P_on * Ca_2 * (prm.P_tot - Ca_P2 - Mg_P2) - prm.k_P_off * Ca_P2;
     const Number parv_Mg1 = prm.k_Mg_on * (prm.P_tot - Ca_P1 - Mg_P1) * Mg1 - prm.k_Mg_off * Mg_P1;
@@ -285,13 +292,14 @@ namespace musculus::cell
 
     // ---- razumova: Ca2+ (uM)
     // ---------------------------------------------------------------------------
-    dydt[St::Ca_1] =
-      release / V_1 - SERCA_1 / V_1 + leak_1 / V_1 - Ca_diff / V_1 - parv_Ca1 - Ca_ATP_1;
-    dydt[St::Ca_SR1] = -release / V_SR1 + SERCA_1 / V_SR1 - leak_1 / V_SR1 - SR_diff / V_SR1 - cs_1;
-    dydt[St::Ca_2]   = -SERCA_2 / V_2 + leak_2 / V_2 + Ca_diff / V_2 -
+    dydt[St::Ca_1] = release * by_V_1 - SERCA_1 * by_V_1 + leak_1 * by_V_1 - Ca_diff * by_V_1 -
+                     parv_Ca1 - Ca_ATP_1;
+    dydt[St::Ca_SR1] =
+      -release * by_V_SR1 + SERCA_1 * by_V_SR1 - leak_1 * by_V_SR1 - SR_diff * by_V_SR1 - cs_1;
+    dydt[St::Ca_2] = -SERCA_2 * by_V_2 + leak_2 * by_V_2 + Ca_diff * by_V_2 -
                      (trop_T + trop_CaT + trop_D_0 + trop_D_1) - parv_Ca2 - Ca_ATP_2;
     dydt[St::Ca_SR2] =
-      SERCA_2 / V_SR2 - leak_2 / V_SR2 + SR_diff / V_SR2 - cs_2 - 1000.0 * precipitate;
+      SERCA_2 * by_V_SR2 - leak_2 * by_V_SR2 + SR_diff * by_V_SR2 - cs_2 - 1000.0 * precipitate;
 
     // ---- razumova: buffers (troponin, parvalbumin, calsequestrin, ATP) and Mg2+
     // -----------------------
@@ -302,14 +310,14 @@ namespace musculus::cell
     dydt[St::Mg_P2]   = parv_Mg2;
     dydt[St::Ca_Cs1]  = cs_1;
     dydt[St::Ca_Cs2]  = cs_2;
-    dydt[St::Ca_ATP1] = Ca_ATP_1 - prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) / V_1);
-    dydt[St::Ca_ATP2] = Ca_ATP_2 + prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) / V_2);
-    dydt[St::Mg_ATP1] = Mg_ATP_1 - prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) / V_1);
-    dydt[St::Mg_ATP2] = Mg_ATP_2 + prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) / V_2);
-    dydt[St::ATP1]    = -Ca_ATP_1 - Mg_ATP_1 - prm.tau_ATP * ((ATP1 - ATP2) / V_1);
-    dydt[St::ATP2]    = -Ca_ATP_2 - Mg_ATP_2 + prm.tau_ATP * ((ATP1 - ATP2) / V_2);
-    dydt[St::Mg1]     = -parv_Mg1 - Mg_ATP_1 - prm.tau_Mg * ((Mg1 - Mg2) / V_1);
-    dydt[St::Mg2]     = -parv_Mg2 - Mg_ATP_2 + prm.tau_Mg * ((Mg1 - Mg2) / V_2);
+    dydt[St::Ca_ATP1] = Ca_ATP_1 - prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) * by_V_1);
+    dydt[St::Ca_ATP2] = Ca_ATP_2 + prm.tau_ATP * ((Ca_ATP1 - Ca_ATP2) * by_V_2);
+    dydt[St::Mg_ATP1] = Mg_ATP_1 - prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) * by_V_1);
+    dydt[St::Mg_ATP2] = Mg_ATP_2 + prm.tau_ATP * ((Mg_ATP1 - Mg_ATP2) * by_V_2);
+    dydt[St::ATP1]    = -Ca_ATP_1 - Mg_ATP_1 - prm.tau_ATP * ((ATP1 - ATP2) * by_V_1);
+    dydt[St::ATP2]    = -Ca_ATP_2 - Mg_ATP_2 + prm.tau_ATP * ((ATP1 - ATP2) * by_V_2);
+    dydt[St::Mg1]     = -parv_Mg1 - Mg_ATP_1 - prm.tau_Mg * ((Mg1 - Mg2) * by_V_1);
+    dydt[St::Mg2]     = -parv_Mg2 - Mg_ATP_2 + prm.tau_Mg * ((Mg1 - Mg2) * by_V_2);
 
     // ---- razumova: crossbridge cycle (D_0, D_1, D_2 detached; A_1 pre-, A_2 post-powerstroke)
     // ---------
@@ -324,8 +332,8 @@ namespace musculus::cell
     // ---- razumova: inorganic phosphate (mM)
     // ------------------------------------------------------------
     dydt[St::P] =
-      0.001 * (prm.h_o * A_1 - prm.h_p * A_2) - prm.b_p * P - prm.k_p * ((P - P_SR) / V_2);
-    dydt[St::P_SR]   = prm.k_p * ((P - P_SR) / V_SR2) - precipitate;
+      0.001 * (prm.h_o * A_1 - prm.h_p * A_2) - prm.b_p * P - prm.k_p * ((P - P_SR) * by_V_2);
+    dydt[St::P_SR]   = prm.k_p * ((P - P_SR) * by_V_SR2) - precipitate;
     dydt[St::P_C_SR] = precipitate;
 
     if (a == nullptr)
@@ -336,73 +344,74 @@ namespace musculus::cell
     for (unsigned int s = 0; s < St::n_states; ++s)
       a[s] = Number(0.0);
     a[St::n]     = -(alpha_n + beta_n);
-    a[St::h_K]   = -1.0 / tau_h_K;
+    a[St::h_K]   = -rate_h_K;
     a[St::m]     = -(alpha_m + beta_m);
     a[St::h]     = -(alpha_h + beta_h);
-    a[St::S]     = -1.0 / tau_S;
+    a[St::S]     = -rate_S;
     a[St::n_t]   = -(alpha_n_t + beta_n_t);
-    a[St::h_K_t] = -1.0 / tau_h_K_t;
+    a[St::h_K_t] = -rate_h_K_t;
     a[St::m_t]   = -(alpha_m_t + beta_m_t);
     a[St::h_t]   = -(alpha_h_t + beta_h_t);
-    a[St::S_t]   = -1.0 / tau_S_t;
+    a[St::S_t]   = -rate_S_t;
     // The Rios–Stern states are linear with rates that depend on vT only; O_i close at k_Lm f^i
     // (1000/ms for O_0), far too stiff for an explicit step.
     a[St::C_0] = -k_L - 4.0 * k_C;
-    a[St::O_0] = -k_Lm - 4.0 * k_C / f;
-    a[St::C_1] = -k_Cm - k_L / f - 3.0 * k_C;
-    a[St::O_1] = -k_Lm * f - f * k_Cm - 3.0 * k_C / f;
-    a[St::C_2] = -2.0 * k_Cm - k_L / f_2 - 2.0 * k_C;
-    a[St::O_2] = -2.0 * f * k_Cm - k_Lm * f_2 - 2.0 * k_C / f;
-    a[St::C_3] = -3.0 * k_Cm - k_L / f_3 - k_C;
-    a[St::O_3] = -k_Lm * f_3 - 3.0 * k_Cm * f - k_C / f;
-    a[St::C_4] = -4.0 * k_Cm - k_L / f_4;
+    a[St::O_0] = -k_Lm - 4.0 * k_C * by_f;
+    a[St::C_1] = -k_Cm - k_L * by_f - 3.0 * k_C;
+    a[St::O_1] = -k_Lm * f - f * k_Cm - 3.0 * k_C * by_f;
+    a[St::C_2] = -2.0 * k_Cm - k_L * by_f_2 - 2.0 * k_C;
+    a[St::O_2] = -2.0 * f * k_Cm - k_Lm * f_2 - 2.0 * k_C * by_f;
+    a[St::C_3] = -3.0 * k_Cm - k_L * by_f_3 - k_C;
+    a[St::O_3] = -k_Lm * f_3 - 3.0 * k_Cm * f - k_C * by_f;
+    a[St::C_4] = -4.0 * k_Cm - k_L * by_f_4;
     a[St::O_4] = -4.0 * f * k_Cm - k_Lm * f_4;
     // The stiff chains (shorten_stiff_chains): the Jacobian of the exchanges within each chain
     // only, so that the chain's linearly implicit step conserves Ca2+ (volume-weighted column sums
     // of J are zero). With the cross links the first two chains form one block, the Ca2+ network
     // with the diffusion V_1 <-> V_2 of Ca2+ (91/ms) and Ca-ATP. The non-stiff terms of these
     // states (parvalbumin, troponin, SERCA of V_2, ...) are left to the explicit part.
-    const Number d_SERCA_1  = prm.nu_SR * prm.K_SR / ((Ca_1 + prm.K_SR) * (Ca_1 + prm.K_SR));
+    const Number d_SERCA_1  = (prm.nu_SR * prm.K_SR) * (by_Ca_1_K_SR * by_Ca_1_K_SR);
     const Number exchange_1 = prm.i2 * O_sum + prm.L_e; // release + leak, V_1 <-> V_SR1
     const Number binding_1  = prm.k_CATP_on * ATP1;
     const Number binding_2  = prm.k_CATP_on * ATP2;
-    a[St::Ca_ATP1]          = Number(-prm.k_CATP_off - prm.tau_ATP / V_1);
-    a[St::Ca_1]             = -(exchange_1 + d_SERCA_1 + prm.tau_R) / V_1 - binding_1;
-    a[St::Ca_SR1]           = -(exchange_1 + prm.tau_SR_R) / V_SR1;
-    a[St::Ca_SR2]           = Number(-prm.tau_SR_R / V_SR2);
-    a[St::Ca_2]             = -prm.tau_R / V_2 - binding_2;
-    a[St::Ca_ATP2]          = Number(-prm.k_CATP_off - prm.tau_ATP / V_2);
-    // Diffusion between V_1 and V_2 of Mg2+ (tau_Mg / V_1 = 183/ms), ATP and Mg-ATP (tau_ATP / V_1
-    // = 46/ms), three chains: explicit, they would bound Heun's step by 2 / 186 ms and 2 / 46 ms.
-    a[St::Mg1]     = Number(-prm.tau_Mg / V_1);
-    a[St::Mg2]     = Number(-prm.tau_Mg / V_2);
-    a[St::ATP1]    = Number(-prm.tau_ATP / V_1);
-    a[St::ATP2]    = Number(-prm.tau_ATP / V_2);
-    a[St::Mg_ATP1] = Number(-prm.tau_ATP / V_1);
-    a[St::Mg_ATP2] = Number(-prm.tau_ATP / V_2);
+    a[St::Ca_ATP1]          = Number(-prm.k_CATP_off - prm.tau_ATP * by_V_1);
+    a[St::Ca_1]             = -(exchange_1 + d_SERCA_1 + prm.tau_R) * by_V_1 - binding_1;
+    a[St::Ca_SR1]           = -(exchange_1 + prm.tau_SR_R) * by_V_SR1;
+    a[St::Ca_SR2]           = Number(-prm.tau_SR_R * by_V_SR2);
+    a[St::Ca_2]             = -prm.tau_R * by_V_2 - binding_2;
+    a[St::Ca_ATP2]          = Number(-prm.k_CATP_off - prm.tau_ATP * by_V_2);
+    // Diffusion between V_1 and V_2 of Mg2+ (tau_Mg * by_V_1 = 183/ms), ATP and Mg-ATP (tau_ATP *
+    // by_V_1 = 46/ms), three chains: explicit, they would bound Heun's step by 2 / 186 ms and 2 /
+    // 46 ms.
+    a[St::Mg1]     = Number(-prm.tau_Mg * by_V_1);
+    a[St::Mg2]     = Number(-prm.tau_Mg * by_V_2);
+    a[St::ATP1]    = Number(-prm.tau_ATP * by_V_1);
+    a[St::ATP2]    = Number(-prm.tau_ATP * by_V_2);
+    a[St::Mg_ATP1] = Number(-prm.tau_ATP * by_V_1);
+    a[St::Mg_ATP2] = Number(-prm.tau_ATP * by_V_2);
     Number *link   = a + St::n_states;
     // Chain Ca_ATP1 - Ca_1 - Ca_SR1 - Ca_SR2: J(c_j, c_j+1), J(c_j+1, c_j) for each link.
     link[0] = binding_1;
     link[1] = Number(prm.k_CATP_off);
-    link[2] = exchange_1 / V_1;
-    link[3] = (exchange_1 + d_SERCA_1) / V_SR1;
-    link[4] = Number(prm.tau_SR_R / V_SR1);
-    link[5] = Number(prm.tau_SR_R / V_SR2);
+    link[2] = exchange_1 * by_V_1;
+    link[3] = (exchange_1 + d_SERCA_1) * by_V_SR1;
+    link[4] = Number(prm.tau_SR_R * by_V_SR1);
+    link[5] = Number(prm.tau_SR_R * by_V_SR2);
     // Chain Ca_2 - Ca_ATP2.
     link[6] = Number(prm.k_CATP_off);
     link[7] = binding_2;
     // Chain Mg1 - Mg2.
-    link[8] = Number(prm.tau_Mg / V_1);
-    link[9] = Number(prm.tau_Mg / V_2);
+    link[8] = Number(prm.tau_Mg * by_V_1);
+    link[9] = Number(prm.tau_Mg * by_V_2);
     // Chains ATP1 - ATP2 and Mg_ATP1 - Mg_ATP2.
-    link[10] = Number(prm.tau_ATP / V_1);
-    link[11] = Number(prm.tau_ATP / V_2);
-    link[12] = Number(prm.tau_ATP / V_1);
-    link[13] = Number(prm.tau_ATP / V_2);
+    link[10] = Number(prm.tau_ATP * by_V_1);
+    link[11] = Number(prm.tau_ATP * by_V_2);
+    link[12] = Number(prm.tau_ATP * by_V_1);
+    link[13] = Number(prm.tau_ATP * by_V_2);
     // Cross links (shorten_stiff_cross_links): Ca_1 - Ca_2 and Ca_ATP1 - Ca_ATP2, J(p, q), J(q, p).
-    link[14] = Number(prm.tau_R / V_1);
-    link[15] = Number(prm.tau_R / V_2);
-    link[16] = Number(prm.tau_ATP / V_1);
-    link[17] = Number(prm.tau_ATP / V_2);
+    link[14] = Number(prm.tau_R * by_V_1);
+    link[15] = Number(prm.tau_R * by_V_2);
+    link[16] = Number(prm.tau_ATP * by_V_1);
+    link[17] = Number(prm.tau_ATP * by_V_2);
   }
 } // namespace musculus::cell

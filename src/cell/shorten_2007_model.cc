@@ -317,6 +317,7 @@ namespace musculus::cell
       : type(type)
       , prm(type == FibreType::fast ? ShortenParameters::fast_twitch()
                                     : ShortenParameters::slow_twitch())
+      , inverse(prm)
   {
   }
 
@@ -358,6 +359,7 @@ namespace musculus::cell
       throw InputError("parameter '" + parameter_name + "' of model '" + name() +
                        "' must be a finite number");
     prm.*(entry.member) = value;
+    inverse             = ShortenReciprocals(prm);
   }
 
   double ShortenModel::own_stimulus_current(const double t) const

@@ -26,6 +26,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -366,11 +367,35 @@ namespace musculus::coupling
   void CoupledSimulation::Impl::update_mechanics()
   {
     set_mechanics_activation();
+    take_mechanics(solve_mechanics());
+  }
+
+  CoupledSimulation::Impl::MechanicsSolve CoupledSimulation::Impl::solve_mechanics()
+  {
     const auto start = Clock::now();
     solver->solve();
-    n_newton += solver->n_newton_iterations();
-    force = solver->attachment_forces();
-    loop_times["mechanics_s"] += seconds_since(start);
+    return {solver->n_newton_iterations(), solver->attachment_forces(), seconds_since(start)};
+  }
+
+  void CoupledSimulation::Impl::take_mechanics(const MechanicsSolve &solved)
+  {
+    n_newton += solved.newton_iterations;
+    force = solved.force;
+    loop_times["mechanics_s"] += solved.seconds;
+  }
+
+  bool CoupledSimulation::Impl::can_overlap_mechanics() const
+  {
+    // Each process solves the whole mechanics on MPI_COMM_SELF (setup::build_mechanics), inside
+    // the advance's parallel region, where no other thread calls MPI: collectively() calls it
+    // before and after its work only.
+    int initialized = 0;
+    MPI_Initialized(&initialized);
+    if (!initialized)
+      return true;
+    int provided = MPI_THREAD_SINGLE;
+    MPI_Query_thread(&provided);
+    return provided >= MPI_THREAD_SERIALIZED;
   }
 
   recruitment::Firings CoupledSimulation::Impl::deliver_firings(const double t_next)
@@ -386,12 +411,17 @@ namespace musculus::coupling
 
   void CoupledSimulation::Impl::write_force_row()
   {
-    const CellStateMeans means = cell_state_means();
+    write_force_row(t, cell_state_means());
+  }
+
+  void CoupledSimulation::Impl::write_force_row(const double time, const CellStateMeans &means)
+  {
     if (root())
       {
-        record.write_force_row({t, force, rest_force, drive ? drive->value(t) : std::nan("")});
-        record.write_cell_state_row(t, means.per_type);
-        record.write_motor_unit_row(t, means.per_motor_unit);
+        record.write_force_row(
+          {time, force, rest_force, drive ? drive->value(time) : std::nan("")});
+        record.write_cell_state_row(time, means.per_type);
+        record.write_motor_unit_row(time, means.per_motor_unit);
       }
   }
 
@@ -573,7 +603,38 @@ namespace musculus::coupling
     if (s.options.progress && s.root())
       progress = std::make_unique<io::Progress>(s.t_end, "musculus run");
     auto force_text = [&s] { return "F = " + io::format_number(s.force[0].along_line, 4) + " N"; };
-    bool stopped    = false;
+
+    // The coupling is one-way (the cells do not feel the mechanics), so the mechanics of a step is
+    // solved by the fibre threads of the next step, as one more item of
+    // their work (RunOptions::overlap_mechanics): the core that a serial solve leaves idle works
+    // on fibres. Its rows are written once it is done. The solve and its inputs are the same
+    // either way, so are the outputs.
+    const bool overlap     = s.options.overlap_mechanics && s.can_overlap_mechanics();
+    s.mechanics_overlapped = overlap;
+    struct PendingStep
+    {
+      bool waiting = false; ///< its activation is set, its solve not yet done
+      bool solved  = false;
+      Impl::MechanicsSolve result;
+      double t       = 0;
+      bool force_row = false;
+      Impl::CellStateMeans means; ///< the cell states of its time, for its force row
+    } pending;
+    // Takes the pending solve into the run and writes its step's rows.
+    const auto finish_pending = [&] {
+      if (!pending.solved)
+        return;
+      pending.solved = false;
+      s.take_mechanics(pending.result);
+      const auto start = Clock::now();
+      if (pending.force_row)
+        s.write_force_row(pending.t, pending.means);
+      s.loop_times["output_s"] += seconds_since(start);
+      if (progress)
+        progress->update(pending.t, force_text());
+    };
+
+    bool stopped = false;
     while (s.step < n_steps)
       {
         // doc/model.md section 10, one mechanics increment (t, t + dt]:
@@ -588,31 +649,65 @@ namespace musculus::coupling
         });
         s.loop_times["recruitment_s"] += seconds_since(start);
 
-        // 2. Fibres: every cable (of this process) advanced to t + dt (threads).
-        start = Clock::now();
-        collectively(s.comm, [&] { s.cables.group.advance(t_next, s.p.n_threads); });
+        // 2. Fibres: every cable (of this process) advanced to t + dt (threads), and beside them
+        // the last step's mechanics if it is pending.
+        std::function<void()> mechanics;
+        if (pending.waiting)
+          mechanics = [&] {
+            pending.result = s.solve_mechanics();
+            pending.solved = true;
+          };
+        pending.waiting = false;
+        start           = Clock::now();
+        try
+          {
+            collectively(s.comm, [&] { s.cables.group.advance(t_next, s.p.n_threads, mechanics); });
+          }
+        catch (...)
+          {
+            // A fibre failed: the last step's solve, if it succeeded, is complete and its rows
+            // are written, not lost (a failed solve is the error reported instead).
+            finish_pending();
+            throw;
+          }
         s.loop_times["fibres_s"] += seconds_since(start);
         s.t = t_next;
         ++s.step;
+        finish_pending();
 
-        // 3. Homogenization of A_1, A_2 to the Gauss points (reduced over the processes), 4. the
-        // mechanics solve and forces.
-        collectively(s.comm, [&] { s.update_mechanics(); });
-
-        // 5. Outputs of the step.
-        start = Clock::now();
-        if (s.step % force_every == 0)
-          collectively(s.comm, [&] { s.write_force_row(); });
-        if (pv_every > 0 && s.step % pv_every == 0)
-          collectively(s.comm, [&] { s.write_paraview(); });
-        s.loop_times["output_s"] += seconds_since(start);
-
-        // 6. Checkpoint at its interval, and when asked to stop (Ctrl-C, a signal on any process,
-        // --stop-at).
+        // 3. Homogenization of A_1, A_2 to the Gauss points (reduced over the processes).
+        collectively(s.comm, [&] { s.set_mechanics_activation(); });
+        const bool force_row = s.step % force_every == 0;
+        const bool paraview  = pv_every > 0 && s.step % pv_every == 0;
+        // Ctrl-C, a signal on any process, --stop-at.
         const bool stop_now =
           any_process(s.comm, s.options.stop && s.options.stop->load()) ||
           (s.options.stop_at >= 0 && s.t >= s.options.stop_at - 1e-9 && s.step < n_steps);
-        if ((ck_every > 0 && s.step % ck_every == 0) || stop_now)
+        const bool checkpoint = (ck_every > 0 && s.step % ck_every == 0) || stop_now;
+
+        // 4. The mechanics solve and forces: beside the next step's fibres, unless this step
+        // writes what needs the fibres and the mechanics at the same time (ParaView, checkpoint)
+        // or is the last.
+        if (overlap && !paraview && !checkpoint && s.step < n_steps)
+          {
+            pending.waiting   = true;
+            pending.t         = s.t;
+            pending.force_row = force_row;
+            pending.means     = force_row ? s.cell_state_means() : Impl::CellStateMeans{};
+            continue;
+          }
+        collectively(s.comm, [&] { s.take_mechanics(s.solve_mechanics()); });
+
+        // 5. Outputs of the step.
+        start = Clock::now();
+        if (force_row)
+          collectively(s.comm, [&] { s.write_force_row(); });
+        if (paraview)
+          collectively(s.comm, [&] { s.write_paraview(); });
+        s.loop_times["output_s"] += seconds_since(start);
+
+        // 6. Checkpoint at its interval, and when asked to stop.
+        if (checkpoint)
           {
             start = Clock::now();
             collectively(s.comm, [&] { s.write_checkpoint(); });

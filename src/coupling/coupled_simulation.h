@@ -45,6 +45,13 @@ namespace musculus::coupling
     const std::atomic<bool> *stop = nullptr;
     /// Stop (with a checkpoint, as on Ctrl-C) once this simulated time (ms) is reached; < 0: never.
     double stop_at = -1;
+    /**
+     * Solve the mechanics of a step as one more item of the fibre threads' work of the next step
+     * (the coupling is one-way, so the outputs are the same bits either way); false solves it in
+     * turn. Steps that write ParaView files or a checkpoint, and the last, are always solved in
+     * turn.
+     */
+    bool overlap_mechanics = true;
     /// Command that draws the figure ({dir} is replaced by the output directory); empty: no figure.
     std::string plot_command;
     /**

@@ -81,6 +81,23 @@ namespace musculus::coupling
     };
     /// The means of the current state, on every process. Collective.
     CellStateMeans cell_state_means() const;
+    /// The rows of write_force_row() for time @p time from @p means and the current force.
+    void write_force_row(double time, const CellStateMeans &means);
+
+    /// What a mechanics solve gives (solve_mechanics()), taken into the run by take_mechanics().
+    struct MechanicsSolve
+    {
+      unsigned int newton_iterations = 0;
+      std::array<mechanics::AttachmentForce, 2> force;
+      double seconds = 0;
+    };
+    /// Solves for the activation set last; changes nothing but the solver, so that run() can call
+    /// it in its own thread while the fibres advance.
+    MechanicsSolve solve_mechanics();
+    void take_mechanics(const MechanicsSolve &solved);
+    /// Whether run() may solve the mechanics beside the fibres, on a fibre thread: MPI (if
+    /// initialized) allows calls from more than one thread in turn (MPI_THREAD_SERIALIZED).
+    bool can_overlap_mechanics() const;
     void write_paraview();
     /// The fibres of the .vtp files (Output/Fibre every) and their points' fibre-point indices.
     void select_written_fibres();
@@ -139,5 +156,7 @@ namespace musculus::coupling
     double rest_force  = 0;
     std::array<mechanics::AttachmentForce, 2> force;
     unsigned long n_newton = 0;
+    /// Whether run() solved the mechanics beside the fibres (RunOptions::overlap_mechanics).
+    bool mechanics_overlapped = false;
   };
 } // namespace musculus::coupling

@@ -166,7 +166,10 @@ namespace musculus::coupling
       stages["setup"][k] = v;
     for (const auto &[k, v] : loop_times)
       stages["loop"][k] = v;
-    j["wall_time"] = stages;
+    // With the mechanics beside the fibres, loop/fibres_s includes the solves done beside them
+    // (loop/mechanics_s counts them too).
+    stages["mechanics_beside_fibres"] = mechanics_overlapped;
+    j["wall_time"]                    = stages;
     return j;
   }
 

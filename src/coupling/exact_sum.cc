@@ -18,13 +18,11 @@ namespace musculus::coupling
     }
   } // namespace
 
-  ExactSum::Accumulator ExactSum::term(const double v)
+  void ExactSum::throw_out_of_range(const double v)
   {
-    if (!(std::abs(v) < max_term))
-      throw SolverError("homogenization: a fibre-point value of " + io::format_number(v) +
-                        " is outside |v| < 16384, the range of every fibre state the coupling "
-                        "averages (a fibre's state is not a number or diverged)");
-    return static_cast<Accumulator>(std::llround(std::ldexp(v, fraction_bits)));
+    throw SolverError("homogenization: a fibre-point value of " + io::format_number(v) +
+                      " is outside |v| < 16384, the range of every fibre state the coupling "
+                      "averages (a fibre's state is not a number or diverged)");
   }
 
   double ExactSum::value(const Accumulator sum)

@@ -2,6 +2,7 @@
 
 #include <mpi.h>
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -22,13 +23,29 @@ namespace musculus::coupling
   public:
     __extension__ typedef __int128 Accumulator;
     static constexpr int fraction_bits = 48;
-    static constexpr double max_term   = 16384.0;
+    /// 2^fraction_bits.
+    static constexpr double scale    = static_cast<double>(std::uint64_t{1} << fraction_bits);
+    static constexpr double max_term = 16384.0;
 
     /// @p v as an exact term (SolverError if |v| >= max_term or v is not a number).
-    static Accumulator term(double v);
+    static Accumulator term(const double v)
+    {
+      if (!(std::abs(v) < max_term))
+        throw_out_of_range(v);
+      // v 2^48 is exact (a power of two, no overflow below max_term), rounded half away from
+      // zero, as std::llround, but inline: its fractional part f = y - trunc(y) is exact.
+      const double y = v * scale;
+      double r       = std::trunc(y);
+      if (std::abs(y - r) >= 0.5)
+        r += std::copysign(1.0, y);
+      return static_cast<Accumulator>(static_cast<long long>(r));
+    }
     /// The double nearest to the sum @p sum.
     static double value(Accumulator sum);
     /// Every process's @p sums added element by element, on every process of @p comm.
     static void all_reduce(std::vector<Accumulator> &sums, MPI_Comm comm);
+
+  private:
+    [[noreturn]] static void throw_out_of_range(double v);
   };
 } // namespace musculus::coupling

@@ -2,6 +2,7 @@
 
 #include "fiber/fibre.h"
 
+#include <functional>
 #include <iosfwd>
 #include <vector>
 
@@ -33,8 +34,13 @@ namespace musculus::fiber
     /**
      * Advances every fibre to @p t_end (ms) with @p n_threads threads (0: OpenMP's default). An
      * exception in any fibre is rethrown after the others have finished (the first by fibre index).
+     *
+     * @p beside, if set, is one more item of the same threads' work, taken first (the coupled
+     * driver's mechanics solve of the last step, which the fibres do not depend on); its exception
+     * is rethrown before any fibre's.
      */
-    void advance(double t_end, unsigned int n_threads = 0);
+    void
+    advance(double t_end, unsigned int n_threads = 0, const std::function<void()> &beside = {});
 
     /// Writes every fibre's state (checkpoint); load() restores it into a group built the same way.
     void save(std::ostream &out) const;
@@ -42,5 +48,8 @@ namespace musculus::fiber
 
   private:
     std::vector<Fibre> fibres;
+    /// Wall time (s) of each item of the last advance(): 0 the work beside, k + 1 fibre k. Only
+    /// the order of the work depends on it, no result.
+    std::vector<double> seconds;
   };
 } // namespace musculus::fiber

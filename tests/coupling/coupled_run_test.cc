@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -129,6 +130,62 @@ namespace
   {
     std::ifstream in(filename, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+  // On one process the mechanics of a step is solved beside the next step's fibres, on their
+  // threads (RunOptions::overlap_mechanics). The coupling is one-way, so every output row is the
+  // same bits as when it is solved in turn: if not, the solve read fibre states of the next step,
+  // or a row was written with the wrong step's force or cell states.
+  TEST(CoupledRun, MechanicsBesideTheFibresGivesTheSameOutputs)
+  {
+    const std::string beside = quick_run();
+    const std::string serial = scratch_dir("serial-mechanics");
+    std::string out;
+    ASSERT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                            " -q --no-plot --serial-mechanics -o " + serial,
+                          &out),
+              0)
+      << out;
+    for (const std::string file :
+         {"force.csv", "cell_states.csv", "motor_unit_states.csv", "firings.csv"})
+      {
+        const std::string a = file_text(beside + "/" + file), b = file_text(serial + "/" + file);
+        EXPECT_GT(a.size(), 0u) << file;
+        EXPECT_TRUE(a == b) << file << " differs";
+      }
+    const nlohmann::json a = nlohmann::json::parse(std::ifstream(beside + "/summary.json"));
+    const nlohmann::json b = nlohmann::json::parse(std::ifstream(serial + "/summary.json"));
+    EXPECT_TRUE(a["wall_time"]["mechanics_beside_fibres"].get<bool>());
+    EXPECT_FALSE(b["wall_time"]["mechanics_beside_fibres"].get<bool>());
+    EXPECT_EQ(a["counts"]["n_newton_iterations"], b["counts"]["n_newton_iterations"]);
+    EXPECT_EQ(a["peak_force_N"].get<double>(), b["peak_force_N"].get<double>());
+  }
+
+  // A fibre that fails while the last step's mechanics is solved beside it (a rest step far beyond
+  // the cell scheme's bound: vS is not finite by 5 ms) stops the run with the fibre's error and
+  // exit status 1, after the rows of every step before it, t = 0 to 4 ms, as when the mechanics is
+  // solved in turn. If not, the deferred solve's row was lost, or the error was another.
+  TEST(CoupledRun, AFibreFailureBesideTheMechanicsKeepsTheRowsBeforeIt)
+  {
+    std::array<std::string, 2> dir, out;
+    const std::array<std::string, 2> mode{{"", " --serial-mechanics"}};
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        dir[k] = scratch_dir("fibre-failure");
+        EXPECT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
+                                " -q --no-plot" + mode[k] + " -p 'Fibres/Rest time step=0.5' -o " +
+                                dir[k],
+                              &out[k]),
+                  1)
+          << out[k];
+        EXPECT_NE(out[k].find("state vS is not finite"), std::string::npos) << out[k];
+      }
+    EXPECT_EQ(out[0], out[1]);
+    const ForceTable f = read_force(dir[0] + "/force.csv");
+    ASSERT_EQ(f.t.size(), 5u);
+    EXPECT_EQ(f.t.back(), 4.0);
+    for (const std::string file : {"force.csv", "cell_states.csv", "motor_unit_states.csv"})
+      EXPECT_TRUE(file_text(dir[0] + "/" + file) == file_text(dir[1] + "/" + file)) << file;
   }
 
   // cell_states.csv (doc/model.md section 11): one row per force row, per type the mean states; the

@@ -129,6 +129,32 @@ TEST(ExactSum, TermsAreRoundedToTheResolution)
     EXPECT_THROW(ExactSum::term(v), musculus::SolverError) << v;
 }
 
+// The inline rounding of term() is std::llround(v 2^48), half away from zero: at the halfway points
+// (k + 1/2) 2^-48, their neighbours one ulp either side, and random values over the whole range.
+// Wrong (and the sums would change bits) if the rounding went to even or lost the sign.
+TEST(ExactSum, TermsRoundAsLlround)
+{
+  std::vector<double> values;
+  for (const double k : {0.0, 1.0, 2.0, 7.0, 1e6, 1e12})
+    for (const double sign : {1.0, -1.0})
+      {
+        const double half = sign * std::ldexp(k + 0.5, -ExactSum::fraction_bits);
+        values.insert(values.end(),
+                      {half, std::nextafter(half, 0.0), std::nextafter(half, 2 * half)});
+      }
+  std::mt19937_64 random(20261225);
+  std::uniform_real_distribution<double> uniform(-ExactSum::max_term, ExactSum::max_term);
+  for (int i = 0; i < 100000; ++i)
+    {
+      const double v = uniform(random);
+      values.insert(values.end(), {v, std::ldexp(v, -20), std::ldexp(v, -40)});
+    }
+  for (const double v : values)
+    ASSERT_TRUE(ExactSum::term(v) == static_cast<ExactSum::Accumulator>(
+                                       std::llround(std::ldexp(v, ExactSum::fraction_bits))))
+      << v;
+}
+
 namespace
 {
   using musculus::anatomy::Fibre;

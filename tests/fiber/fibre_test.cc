@@ -204,6 +204,42 @@ TEST(FibreGroup, ResultsDoNotDependOnThreads)
       ASSERT_EQ(groups[0][k].membrane_potential(i), groups[1][k].membrane_potential(i));
 }
 
+// The work beside the fibres (the coupled driver's mechanics solve) runs once per advance, does not
+// change the fibres, and its error is the one rethrown, after every fibre has advanced. Wrong if it
+// ran per thread or per fibre, or if a failing item stopped the others.
+TEST(FibreGroup, WorkBesideTheFibresRunsOnceAndItsErrorComesFirst)
+{
+  std::vector<FibreGroup> groups(2);
+  for (auto &g : groups)
+    for (unsigned int k = 0; k < 3; ++k)
+      {
+        Fibre f = test_fibre(test_spec(6 + k, 4));
+        f.set_firing_times({0.2 + k});
+        g.add(std::move(f));
+      }
+  unsigned int calls = 0;
+  for (double t = 1; t <= 4; t += 1)
+    {
+      groups[0].advance(t, 2, [&calls] { ++calls; });
+      groups[1].advance(t, 2);
+    }
+  EXPECT_EQ(calls, 4u);
+  for (unsigned int k = 0; k < 3; ++k)
+    for (unsigned int i = 0; i < groups[0][k].n_nodes(); ++i)
+      ASSERT_EQ(groups[0][k].membrane_potential(i), groups[1][k].membrane_potential(i));
+  try
+    {
+      groups[0].advance(5, 2, [] { throw musculus::SolverError("beside failed"); });
+      ADD_FAILURE() << "the error of the work beside the fibres was not rethrown";
+    }
+  catch (const musculus::SolverError &e)
+    {
+      EXPECT_EQ(std::string(e.what()), "beside failed");
+    }
+  for (unsigned int k = 0; k < 3; ++k)
+    EXPECT_EQ(groups[0][k].time(), 5.0) << "fibre " << k;
+}
+
 // If this fails, a default written in FibreParameters' initializers and the default its
 // parameter entry declares disagree: parsing an empty Fibres subsection must give the
 // default-constructed struct, field by field.
