@@ -15,5 +15,5 @@ add_library(musculus_coupling STATIC
 )
 add_library(musculus::coupling ALIAS musculus_coupling)
 musculus_setup_target(musculus_coupling SIMD)
-target_link_libraries(musculus_coupling musculus::io Eigen3::Eigen)
+target_link_libraries(musculus_coupling musculus::io Eigen3::Eigen OpenMP::OpenMP_CXX)
 target_link_libraries(musculus_coupling musculus::anatomy musculus::fiber musculus::recruitment musculus::mechanics nlohmann_json::nlohmann_json)

@@ -4,6 +4,7 @@
 #include "mechanics/solver.h"
 
 #include <algorithm>
+#include <omp.h>
 #include <stdexcept>
 #include <string>
 
@@ -185,21 +186,41 @@ namespace musculus::coupling
   {
     const unsigned int n_elements = slot_offset.size() - 1;
     // The Gauss-point sums, the element sums and a flag: a term out of range on some process.
-    std::vector<ExactSum::Accumulator> sums(slot_offset.back() + n_elements + 1, 0);
-    try
-      {
-        for (const LocalPoint &p : local)
-          if (p.slot != none)
+    const std::size_t n_sums = slot_offset.back() + n_elements + 1;
+    // Per thread its own sums of a share of the points, added after: exact sums, so the partition
+    // changes no bit.
+    const int threads = n_threads == 0 ? omp_get_max_threads() : static_cast<int>(n_threads);
+    std::vector<std::vector<ExactSum::Accumulator>> partial(threads);
+    const long n_points = static_cast<long>(local.size());
+#pragma omp parallel num_threads(threads)
+    {
+      std::vector<ExactSum::Accumulator> &own = partial[omp_get_thread_num()];
+      own.assign(n_sums, 0);
+#pragma omp for schedule(static)
+      for (long i = 0; i < n_points; ++i)
+        {
+          const LocalPoint &p = local[i];
+          if (p.slot == none || own.back() != 0)
+            continue;
+          try
             {
               const ExactSum::Accumulator term = term_of(p);
-              sums[p.slot] += term;
-              sums[p.element_sum] += term;
+              own[p.slot] += term;
+              own[p.element_sum] += term;
             }
-      }
-    catch (const SolverError &)
-      {
-        sums.back() = 1; // reduced with the sums, so that every process knows
-      }
+          catch (const SolverError &)
+            {
+              own.back() = 1; // reduced with the sums, so that every process knows
+            }
+        }
+    }
+    std::vector<ExactSum::Accumulator> sums(n_sums, 0);
+    for (const auto &own : partial)
+      for (std::size_t k = 0; k + 1 < own.size(); ++k)
+        sums[k] += own[k];
+    for (const auto &own : partial)
+      if (!own.empty() && own.back() != 0)
+        sums.back() = 1;
     ExactSum::all_reduce(sums, comm);
     if (sums.back() != 0)
       throw SolverError("homogenization: a fibre-point value outside |v| < 16384, the range of "

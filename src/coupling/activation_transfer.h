@@ -109,6 +109,10 @@ namespace musculus::coupling
      */
     std::vector<std::vector<double>> cable_node_weights() const;
 
+    /// Threads of the exact sums of to_gauss_points() and cables_to_gauss_points() (0: OpenMP's
+    /// default; 1 initially). The sums do not depend on them, to the last bit.
+    void set_threads(const unsigned int n) { n_threads = n; }
+
   private:
     /// A fibre point of one of this process's cables.
     struct LocalPoint
@@ -130,6 +134,7 @@ namespace musculus::coupling
 
     CableLayout layout;
     MPI_Comm comm;
+    unsigned int n_threads = 1;
     std::vector<unsigned int> cable_n_nodes; ///< per global cable
     std::vector<LocalPoint> local;
     /// For Gauss point g of the solver: its element and its index within the element's list.

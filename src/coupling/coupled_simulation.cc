@@ -131,6 +131,7 @@ namespace musculus::coupling
       start    = Clock::now();
       transfer = setup::build_activation_transfer(
         p, fibres, cables, solver->gauss_points(), muscle.elements.size(), comm);
+      transfer->set_threads(p.n_threads);
       setup_times["homogenization_s"] = seconds_since(start);
     });
     if (log)

@@ -220,6 +220,36 @@ TEST(ActivationTransfer, TheProcessesFibrePointsAddUpToTheSerialOnes)
   EXPECT_EQ(serial.cables_to_gauss_points(cables), serial.to_gauss_points(expected));
 }
 
+// The exact sums are split over threads (General/Threads): every thread count gives the same bits
+// as one, and a value out of range on any thread's share is still the error. Wrong if a share was
+// lost or counted twice, or the flag of a bad term was dropped.
+TEST(ActivationTransfer, GaussPointValuesDoNotDependOnTheThreads)
+{
+  const FibreSet set = three_fibres();
+  const std::vector<unsigned int> n_nodes{5, 5, 5};
+  const std::vector<double> length{1.0, 1.0, 1.0};
+  const auto samples = ActivationTransfer::every_fibre_samples(set, {0, 1, 2}, n_nodes, length);
+  std::vector<musculus::mechanics::GaussPoint> gauss(2);
+  gauss[0].element = gauss[1].element = 0;
+  gauss[0].X                          = dealii::Point<3>(0.2, 0.3, 0.0);
+  gauss[1].X                          = dealii::Point<3>(0.8, 0.3, 0.0);
+  std::vector<std::vector<double>> cables(3, std::vector<double>(5));
+  for (unsigned int k = 0; k < 3; ++k)
+    for (unsigned int i = 0; i < 5; ++i)
+      cables[k][i] = std::sin(1.0 + k + 0.37 * i) / 3.0;
+  ActivationTransfer transfer(set, samples, n_nodes, gauss, 1);
+  const std::vector<double> one = transfer.cables_to_gauss_points(cables);
+  ASSERT_EQ(one.size(), 2u);
+  EXPECT_NE(one[0], 0.0);
+  for (const unsigned int threads : {2u, 3u, 7u})
+    {
+      transfer.set_threads(threads);
+      EXPECT_EQ(transfer.cables_to_gauss_points(cables), one) << threads << " threads";
+    }
+  cables[2][4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(transfer.cables_to_gauss_points(cables), musculus::SolverError);
+}
+
 // Coupling/Innervation zone spread s: each fibre's stimulus centre is its midpoint plus a uniform
 // offset in [-s/2, s/2], from the fibre's own stream (the same on any process), kept inside the
 // fibre.
