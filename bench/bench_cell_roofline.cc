@@ -2,8 +2,9 @@
  * The cell kernels against the core's peak (issue 15, "measure the limit"): for each built-in model
  * (shorten-fast, shorten-slow, hodgkin-huxley) the scalar rhs, the SIMD batch rhs (with and
  * without the linearization coefficients) and the fast step, as rhs/s or node-steps/s per core,
- * GFlop/s and the fraction of the peak. Single thread. Double precision only (the kernels are
- * double).
+ * GFlop/s and the fraction of the peak. Single thread. Double precision, and for the models with a
+ * single-precision kernel its rhs and fast step too (RhsSingle*, FastStep512Single: floats,
+ * SingleBatch, against the float FMA peak PeakFma/single).
  *
  *   build/bench/bench_cell_roofline --benchmark_counters_tabular=true
  *
@@ -178,6 +179,18 @@ namespace
     std::copy(x, x + n_chains, acc);
   }
 
+  /// batch_fma_rounds() with floats (twice the lanes of the same instructions).
+  void single_fma_rounds(SingleBatch *acc, const SingleBatch &b, const SingleBatch &c)
+  {
+    SingleBatch x[n_chains];
+    std::copy(acc, acc + n_chains, x);
+    for (int r = 0; r < n_inner; ++r)
+#pragma GCC unroll 12
+      for (int k = 0; k < n_chains; ++k)
+        x[k] = xsimd::fma(x[k], b, c);
+    std::copy(x, x + n_chains, acc);
+  }
+
   /// CPU time of this thread (as the benchmarks' rates: a shared core does not lower the peak).
   double thread_cpu_seconds()
   {
@@ -284,6 +297,29 @@ namespace
       [](double *acc) { scalar_fma_rounds(acc, 0.999999, 1e-6); });
   }
 
+  /// Peak float flop/s of one core (all lanes of SingleBatch), best of 10 runs of ~10 ms.
+  double single_peak()
+  {
+    static const double rate = [] {
+      double best = 0.0;
+      for (int run = 0; run < 10; ++run)
+        {
+          SingleBatch acc[n_chains];
+          for (auto &x : acc)
+            x = SingleBatch(1.0f);
+          const double start   = thread_cpu_seconds();
+          constexpr long calls = 10000;
+          for (long i = 0; i < calls; ++i)
+            single_fma_rounds(acc, SingleBatch(0.999999f), SingleBatch(1e-6f));
+          benchmark::DoNotOptimize(acc);
+          const double seconds = thread_cpu_seconds() - start;
+          best = std::max(best, 2.0 * n_chains * n_inner * calls * SingleBatch::size / seconds);
+        }
+      return best;
+    }();
+    return rate;
+  }
+
   double peak(const bool simd)
   {
     static const double scalar = measure_peak(false);
@@ -316,6 +352,22 @@ namespace
       benchmark::Counter(2.0 * n_chains * n_inner * Batch::size * 1e-9 * state.iterations(),
                          benchmark::Counter::kIsRate);
     state.counters["lanes"] = Batch::size;
+  }
+
+  void BM_PeakFmaSingle(benchmark::State &state)
+  {
+    SingleBatch acc[n_chains];
+    for (auto &x : acc)
+      x = SingleBatch(1.0f);
+    for (auto _ : state)
+      {
+        single_fma_rounds(acc, SingleBatch(0.999999f), SingleBatch(1e-6f));
+        benchmark::DoNotOptimize(acc);
+      }
+    state.counters["GFlop/s"] =
+      benchmark::Counter(2.0 * n_chains * n_inner * SingleBatch::size * 1e-9 * state.iterations(),
+                         benchmark::Counter::kIsRate);
+    state.counters["lanes"] = SingleBatch::size;
   }
 
   void BM_PeakDivScalar(benchmark::State &state)
@@ -403,22 +455,73 @@ namespace
   }
 
   /**
+   * The counters of a single-precision kernel: as set_counters(), with of_peak against the float
+   * FMA peak. The operations are those of the double kernel (the same source); xsimd's float exp,
+   * expm1 and log take fewer instructions than the double ones, so the flops are an upper bound
+   * and of_peak too.
+   */
+  void set_single_counters(benchmark::State &state,
+                           const char *unit,
+                           const double n_done,
+                           const bench::OpCounts &counts)
+  {
+    const double flops_each = flops(counts);
+    state.counters[unit]    = benchmark::Counter(n_done, benchmark::Counter::kIsRate);
+    state.counters["flop"]  = flops_each;
+    state.counters["GFlop/s"] =
+      benchmark::Counter(n_done * flops_each * 1e-9, benchmark::Counter::kIsRate);
+    state.counters["of_peak"] =
+      benchmark::Counter(n_done * flops_each / single_peak(), benchmark::Counter::kIsRate);
+  }
+
+  void BM_RhsSingle(benchmark::State &state, const std::string &name, const bool coefficients)
+  {
+    const auto model = make_cell_model(name);
+    const auto y0    = twitch_state(*model);
+    std::vector<SingleBatch> y(y0.size()), dydt(y0.size()),
+      a(model->n_linearization_coefficients());
+    for (std::size_t s = 0; s < y0.size(); ++s)
+      y[s] = SingleBatch(static_cast<float>(y0[s]));
+    const SingleBatch i_app(0.0f);
+    SingleBatch *const a_out = coefficients ? a.data() : nullptr;
+    const auto f             = rhs_counts(*model, y0, coefficients);
+    for (auto _ : state)
+      {
+        model->rhs_batch_single(0.0, y.data(), i_app, dydt.data(), a_out);
+        benchmark::DoNotOptimize(dydt.data());
+        benchmark::DoNotOptimize(a.data());
+        benchmark::ClobberMemory();
+      }
+    set_single_counters(state,
+                        "rhs/s",
+                        static_cast<double>(state.iterations() * SingleBatch::size),
+                        f);
+  }
+
+  /**
    * One fast step (default scheme and step) of 512 nodes stored structure of arrays, state s of
    * node i at s @p stride + i. A stride of 512 doubles (4 KiB) puts the 56 Shorten states of a
    * node in one L1 set (cache-set conflicts on every load and store); 520 does not.
    */
-  void BM_FastStep(benchmark::State &state, const std::string &name, const std::size_t stride)
+  void BM_FastStep(benchmark::State &state,
+                   const std::string &name,
+                   const std::size_t stride,
+                   const CellPrecision precision)
   {
     const auto model              = make_cell_model(name);
     const auto y0                 = twitch_state(*model);
     constexpr std::size_t n_nodes = 512;
     std::vector<double> states    = node_states(y0, n_nodes, stride), i_app(n_nodes, 0.0);
     const auto f                  = fast_step_counts(*model, y0);
-    FastStepper stepper(*model);
+    FastStepper stepper(*model, precision);
     time_fast_steps(state, states, [&](const double t, double *y) {
       stepper.step(*model, t, default_fast_dt, n_nodes, stride, y, i_app.data());
     });
-    set_counters(state, "node-steps/s", static_cast<double>(state.iterations() * n_nodes), f, true);
+    const double n_done = static_cast<double>(state.iterations() * n_nodes);
+    if (precision == CellPrecision::single_precision)
+      set_single_counters(state, "node-steps/s", n_done, f);
+    else
+      set_counters(state, "node-steps/s", n_done, f, true);
   }
 
   void print_counts()
@@ -463,6 +566,9 @@ namespace
                 peak(true) * 1e-9 / (4.0 * Batch::size),
                 div_peak(false) * 1e-9,
                 div_peak(true) * 1e-9);
+    std::printf("Single precision: SingleBatch (%zu lanes) %.1f GFlop/s\n",
+                static_cast<std::size_t>(SingleBatch::size),
+                single_peak() * 1e-9);
     std::fflush(stdout);
   }
 } // namespace
@@ -475,6 +581,7 @@ int main(int argc, char **argv)
   print_counts();
   benchmark::RegisterBenchmark("PeakFma/scalar", BM_PeakFmaScalar);
   benchmark::RegisterBenchmark("PeakFma/batch", BM_PeakFmaBatch);
+  benchmark::RegisterBenchmark("PeakFma/single", BM_PeakFmaSingle);
   benchmark::RegisterBenchmark("PeakDiv/scalar", BM_PeakDivScalar);
   benchmark::RegisterBenchmark("PeakDiv/batch", BM_PeakDivBatch);
   for (const std::string &name : cell_model_names())
@@ -482,13 +589,25 @@ int main(int argc, char **argv)
       benchmark::RegisterBenchmark(("RhsScalar/" + name).c_str(), BM_RhsScalar, name);
       benchmark::RegisterBenchmark(("RhsBatch/" + name).c_str(), BM_RhsBatch, name, false);
       benchmark::RegisterBenchmark(("RhsBatchCoef/" + name).c_str(), BM_RhsBatch, name, true);
-      benchmark::RegisterBenchmark(("FastStep512/" + name).c_str(), BM_FastStep, name, 520);
+      benchmark::RegisterBenchmark(
+        ("FastStep512/" + name).c_str(), BM_FastStep, name, 520, CellPrecision::double_precision);
+      if (make_cell_model(name)->has_single_precision())
+        {
+          benchmark::RegisterBenchmark(("RhsSingle/" + name).c_str(), BM_RhsSingle, name, false);
+          benchmark::RegisterBenchmark(("RhsSingleCoef/" + name).c_str(), BM_RhsSingle, name, true);
+          benchmark::RegisterBenchmark(("FastStep512Single/" + name).c_str(),
+                                       BM_FastStep,
+                                       name,
+                                       520,
+                                       CellPrecision::single_precision);
+        }
       for (const std::size_t stride : {512, 640})
         benchmark::RegisterBenchmark(
           ("FastStep512/" + name + "/stride" + std::to_string(stride)).c_str(),
           BM_FastStep,
           name,
-          stride);
+          stride,
+          CellPrecision::double_precision);
     }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -32,7 +32,8 @@ namespace musculus::app
       std::string output;
       std::string integrator = "cvode";
       std::string cellml_backend; ///< --cellml-backend; empty: default_cellml_backend()
-      double dt = cell::default_fast_dt;
+      double dt             = cell::default_fast_dt;
+      std::string precision = "double"; ///< --precision of the fast integrators
       std::vector<std::string> settings;
       double relaxation_time    = 0.0;
       bool steady_state         = false;
@@ -135,7 +136,11 @@ namespace musculus::app
       cell::CvodeOptions cvode_options;
       cvode_options.relative_tolerance = options.relative_tolerance;
       cvode_options.absolute_tolerance = options.absolute_tolerance;
-      auto integrator = cell::make_cell_integrator(options.integrator, options.dt, cvode_options);
+      auto integrator =
+        cell::make_cell_integrator(options.integrator,
+                                   options.dt,
+                                   cvode_options,
+                                   cell::cell_precision_from_string(options.precision));
 
       // Relaxation or the steady state (if asked) use the model with the parameters set, without
       // stimulus.
@@ -250,6 +255,12 @@ namespace musculus::app
         "cvode (reference, BDF), rush-larsen-heun (fast, 2nd order) or rush-larsen-euler")
       ->capture_default_str();
     command->add_option("--dt", options->dt, "Step of the fast integrators (ms)")
+      ->capture_default_str();
+    command
+      ->add_option("--precision",
+                   options->precision,
+                   "double or single: what the fast integrators compute in (the states stay "
+                   "double)")
       ->capture_default_str();
     command->add_option("--set",
                         options->settings,

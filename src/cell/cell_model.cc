@@ -25,4 +25,15 @@ namespace musculus::cell
     n += 2 * static_cast<unsigned int>(stiff_cross_links().size());
     return n;
   }
+
+  void CellModel::rhs_batch_single(double,
+                                   const SingleBatch *,
+                                   const SingleBatch &,
+                                   SingleBatch *,
+                                   SingleBatch *) const
+  {
+    throw SolverError("cell model '" + name() +
+                      "' has no single-precision kernel (the built-in shorten-fast, shorten-slow "
+                      "and hodgkin-huxley have one)");
+  }
 } // namespace musculus::cell

@@ -15,6 +15,9 @@ namespace musculus::cell
   /// and fiber libraries are built for (both are built with the same flags, see
   /// musculus_setup_target).
   using Batch = xsimd::batch<double>;
+  /// A SIMD batch of floats, twice the lanes of Batch: the single-precision cell kernel
+  /// (`Fibres/Cell precision = single`, src/cell/README.md "Single precision").
+  using SingleBatch = xsimd::batch<float>;
 
   /// Name, unit and CellML component of a state variable or parameter, as in the CellML files.
   struct VariableInfo
@@ -113,6 +116,18 @@ namespace musculus::cell
                            const Batch &i_app,
                            Batch *dydt,
                            Batch *a = nullptr) const = 0;
+
+    /// Whether rhs_batch_single() is implemented (the built-in Shorten and Hodgkin–Huxley models).
+    virtual bool has_single_precision() const { return false; }
+    /**
+     * rhs_batch() in single precision: the same outputs, for SingleBatch::size cells, computed with
+     * floats. Only where has_single_precision(); the default throws SolverError.
+     */
+    virtual void rhs_batch_single(double t,
+                                  const SingleBatch *y,
+                                  const SingleBatch &i_app,
+                                  SingleBatch *dydt,
+                                  SingleBatch *a = nullptr) const;
 
     /// States integrated exponentially by Rush–Larsen schemes (gating variables); others
     /// explicitly.

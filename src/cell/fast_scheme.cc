@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <type_traits>
 
 namespace musculus::cell
 {
@@ -17,6 +18,9 @@ namespace musculus::cell
     const NamedValues<FastScheme> fast_scheme_names = {
       {"rush-larsen-heun", FastScheme::rush_larsen_heun},
       {"rush-larsen-euler", FastScheme::rush_larsen_euler}};
+    const NamedValues<CellPrecision> precision_names = {{"double", CellPrecision::double_precision},
+                                                        {"single",
+                                                         CellPrecision::single_precision}};
   } // namespace
 
   std::string to_string(const FastScheme scheme)
@@ -31,13 +35,42 @@ namespace musculus::cell
 
   namespace
   {
+    /// The model's right-hand side for a batch of the scheme's precision.
+    inline void evaluate_rhs(const CellModel &model,
+                             const double t,
+                             const Batch *y,
+                             const Batch &i_app,
+                             Batch *dydt,
+                             Batch *a)
+    {
+      model.rhs_batch(t, y, i_app, dydt, a);
+    }
+    inline void evaluate_rhs(const CellModel &model,
+                             const double t,
+                             const SingleBatch *y,
+                             const SingleBatch &i_app,
+                             SingleBatch *dydt,
+                             SingleBatch *a)
+    {
+      model.rhs_batch_single(t, y, i_app, dydt, a);
+    }
+
+    /**
+     * Whether batch_step() leaves the step's increments y1 - y0 in ws.y1 instead of y1: in single
+     * precision, so that the caller adds them to the states in double (a float state would lose
+     * the slow states' increments, 1e-7 of the state or less per step, to rounding).
+     */
+    template <typename B>
+    constexpr bool leaves_increments = std::is_same_v<B, SingleBatch>;
+
     /**
      * \f$ \varphi(z) = (e^z - 1)/z \f$, so that the exact solution of y' = a y + b over dt is
      * \f$ y + dt\, \varphi(a\,dt)\, (a y + b) \f$ (Rush–Larsen). \f$ \varphi(0) = 1 \f$.
      */
-    inline Batch phi(const Batch &z)
+    template <typename B>
+    inline B phi(const B &z)
     {
-      return xsimd::select(xsimd::abs(z) < Batch(1e-8), Batch(1.0) + 0.5 * z, xsimd::expm1(z) / z);
+      return xsimd::select(xsimd::abs(z) < B(1e-8), B(1.0) + 0.5 * z, xsimd::expm1(z) / z);
     }
 
     /// Longest stiff chain batch_step() handles.
@@ -57,11 +90,12 @@ namespace musculus::cell
      * A stiff chain of the model and the LU factors of its tridiagonal matrix I - gamma dt J
      * (Thomas algorithm; I - gamma dt J is an M-matrix for an exchange J, so no pivoting).
      */
+    template <typename B>
     struct Chain
     {
       std::vector<unsigned int> states;
       unsigned int first_link; ///< index of J(c_0, c_1) in the coefficient array
-      std::vector<Batch> multiplier, inverse_pivot, upper;
+      std::vector<B> multiplier, inverse_pivot, upper;
     };
 
     /**
@@ -70,6 +104,7 @@ namespace musculus::cell
      * entries, volume-weighted column sums 0 or negative), the volume-scaled I - gamma dt J is
      * column diagonally dominant, so Gaussian elimination needs no pivoting.
      */
+    template <typename B>
     struct Block
     {
       struct Entry
@@ -84,7 +119,7 @@ namespace musculus::cell
       /// J in both directions).
       std::vector<std::vector<unsigned int>> later;
       /// L (unit diagonal, not stored) below the diagonal, U above it, 1 / U_jj on it, row-major.
-      std::vector<Batch> lu;
+      std::vector<B> lu;
 
       std::size_t size() const { return states.size(); }
     };
@@ -95,7 +130,8 @@ namespace musculus::cell
      * that order: where L and U are non-zero, fill-in included. A chain's end states go first, so
      * a tree has no fill-in and the Shorten block (one cycle) one entry.
      */
-    void order_for_elimination(Block &block)
+    template <typename B>
+    void order_for_elimination(Block<B> &block)
     {
       const std::size_t m = block.size();
       std::vector<std::vector<unsigned char>> adjacent(m, std::vector<unsigned char>(m, 0));
@@ -148,9 +184,10 @@ namespace musculus::cell
     }
 
     /**
-     * Scratch of one batched step: stage values of every state (structure of arrays, one Batch per
+     * Scratch of one batched step: stage values of every state (structure of arrays, one batch per
      * state). Owned by one call of fast_step() or by one RushLarsenIntegrator::advance().
      */
+    template <typename B>
     struct StepWorkspace
     {
       explicit StepWorkspace(const CellModel &model)
@@ -213,7 +250,7 @@ namespace musculus::cell
               kind[s] = StateKind::chain;
             if (joined[find(c)])
               continue;
-            Chain chain;
+            Chain<B> chain;
             chain.states     = states;
             chain.first_link = first_link[c];
             chain.multiplier.resize(states.size());
@@ -229,7 +266,7 @@ namespace musculus::cell
           {
             if (find(group) != group || !joined[group])
               continue;
-            Block block;
+            Block<B> block;
             for (std::size_t c = 0; c < model_chains.size(); ++c)
               if (find(c) == group)
                 {
@@ -272,22 +309,23 @@ namespace musculus::cell
 
       unsigned int n_states;
       std::vector<StateKind> kind;
-      std::vector<Chain> chains;
-      std::vector<Block> blocks;
-      std::vector<Batch> y0, y1, f0, f1, k1, a0, a1;
+      std::vector<Chain<B>> chains;
+      std::vector<Block<B>> blocks;
+      std::vector<B> y0, y1, f0, f1, k1, a0, a1;
     };
 
     /// Factorizes I - gamma_dt J of @p chain, J from the coefficients @p a.
-    inline void factorize(Chain &chain, const Batch *a, const double gamma_dt)
+    template <typename B>
+    inline void factorize(Chain<B> &chain, const B *a, const double gamma_dt)
     {
       const std::size_t m    = chain.states.size();
-      Batch pivot            = 1.0 - gamma_dt * a[chain.states[0]];
+      B pivot                = 1.0 - gamma_dt * a[chain.states[0]];
       chain.inverse_pivot[0] = 1.0 / pivot;
       for (std::size_t j = 1; j < m; ++j)
         {
           const unsigned int link = chain.first_link + 2 * static_cast<unsigned int>(j - 1);
           chain.upper[j - 1]      = -gamma_dt * a[link];     // row j-1, column j
-          const Batch lower       = -gamma_dt * a[link + 1]; // row j, column j-1
+          const B lower           = -gamma_dt * a[link + 1]; // row j, column j-1
           chain.multiplier[j]     = lower * chain.inverse_pivot[j - 1];
           pivot = 1.0 - gamma_dt * a[chain.states[j]] - chain.multiplier[j] * chain.upper[j - 1];
           chain.inverse_pivot[j] = 1.0 / pivot;
@@ -295,7 +333,8 @@ namespace musculus::cell
     }
 
     /// Solves (I - gamma dt J) x = b on @p chain (factorized) in place: @p x holds b on entry.
-    inline void solve(const Chain &chain, Batch *x)
+    template <typename B>
+    inline void solve(const Chain<B> &chain, B *x)
     {
       const std::size_t m = chain.states.size();
       for (std::size_t j = 1; j < m; ++j)
@@ -306,27 +345,28 @@ namespace musculus::cell
     }
 
     /// Factorizes I - gamma_dt J of @p block (LU without pivoting), J from the coefficients @p a.
-    inline void factorize(Block &block, const Batch *a, const double gamma_dt)
+    template <typename B>
+    inline void factorize(Block<B> &block, const B *a, const double gamma_dt)
     {
       const std::size_t m = block.size();
-      Batch *lu           = block.lu.data();
+      B *lu               = block.lu.data();
       for (std::size_t k = 0; k < m; ++k)
         {
           lu[k * m + k] = 1.0 - gamma_dt * a[block.states[k]];
           // Only the fill-in positions need a zero: every other entry is set below or never read.
           for (const unsigned int i : block.later[k])
-            lu[i * m + k] = lu[k * m + i] = Batch(0.0);
+            lu[i * m + k] = lu[k * m + i] = B(0.0);
         }
       for (const auto &e : block.off_diagonal)
         lu[e.row * m + e.column] = -gamma_dt * a[e.coefficient];
       for (std::size_t k = 0; k < m; ++k)
         {
-          const Batch inverse_pivot = 1.0 / lu[k * m + k];
-          lu[k * m + k]             = inverse_pivot;
+          const B inverse_pivot = 1.0 / lu[k * m + k];
+          lu[k * m + k]         = inverse_pivot;
           for (const unsigned int i : block.later[k])
             {
-              const Batch multiplier = lu[i * m + k] * inverse_pivot;
-              lu[i * m + k]          = multiplier;
+              const B multiplier = lu[i * m + k] * inverse_pivot;
+              lu[i * m + k]      = multiplier;
               for (const unsigned int j : block.later[k])
                 lu[i * m + j] -= multiplier * lu[k * m + j];
             }
@@ -334,10 +374,11 @@ namespace musculus::cell
     }
 
     /// Solves (I - gamma dt J) x = b on @p block (factorized) in place: @p x holds b on entry.
-    inline void solve(const Block &block, Batch *x)
+    template <typename B>
+    inline void solve(const Block<B> &block, B *x)
     {
       const std::size_t m = block.size();
-      const Batch *lu     = block.lu.data();
+      const B *lu         = block.lu.data();
       for (std::size_t k = 0; k < m; ++k)
         for (const unsigned int i : block.later[k])
           x[i] -= lu[i * m + k] * x[k];
@@ -353,13 +394,13 @@ namespace musculus::cell
     constexpr std::size_t max_stiff_size = std::max(max_chain_length, max_block_size);
 
     /// Stage 1 of the stiff states of @p parts (chains or blocks): k1 and the predictor y1.
-    template <typename Part>
+    template <typename Part, typename B>
     void predict_stiff(std::vector<Part> &parts,
-                       StepWorkspace &ws,
+                       StepWorkspace<B> &ws,
                        const double dt,
                        const double gamma_dt)
     {
-      Batch x[max_stiff_size];
+      B x[max_stiff_size];
       for (Part &part : parts)
         {
           const std::size_t m = part.states.size();
@@ -377,10 +418,10 @@ namespace musculus::cell
 
     /// Stage 2 of the stiff states of @p parts: the ROS2 result, left in ws.f1 (no longer needed
     /// for these states; y1 is still read by the other states' corrector).
-    template <typename Part>
-    void correct_stiff(const std::vector<Part> &parts, StepWorkspace &ws, const double dt)
+    template <typename Part, typename B>
+    void correct_stiff(const std::vector<Part> &parts, StepWorkspace<B> &ws, const double dt)
     {
-      Batch x[max_stiff_size];
+      B x[max_stiff_size];
       for (const Part &part : parts)
         {
           const std::size_t m = part.states.size();
@@ -390,7 +431,11 @@ namespace musculus::cell
           for (std::size_t j = 0; j < m; ++j)
             {
               const unsigned int s = part.states[j];
-              ws.f1[s]             = ws.y0[s] + dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
+              const B increment    = dt * (1.5 * ws.k1[s] + 0.5 * x[j]);
+              if constexpr (leaves_increments<B>)
+                ws.f1[s] = increment;
+              else
+                ws.f1[s] = ws.y0[s] + increment;
             }
         }
     }
@@ -421,12 +466,13 @@ namespace musculus::cell
      * - the other states: Heun (Euler).
      * An equilibrium of f is a fixed point of the step (f0 = f1 = 0 give y1 = y0).
      */
+    template <typename B>
     void batch_step(const CellModel &model,
                     const double t,
                     const double dt,
-                    const Batch &i_app,
+                    const B &i_app,
                     const FastScheme scheme,
-                    StepWorkspace &ws)
+                    StepWorkspace<B> &ws)
     {
       const unsigned int n = ws.n_states;
       const bool euler     = scheme == FastScheme::rush_larsen_euler;
@@ -435,7 +481,7 @@ namespace musculus::cell
       // pulse's last step, where t + dt is the edge itself: sampling at t + dt would drop half of
       // that step's charge (a first-order error, 0.2 mV in vS at 2.5e-3 ms).
       const double t_mid = t + 0.5 * dt;
-      model.rhs_batch(t_mid, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
+      evaluate_rhs(model, t_mid, ws.y0.data(), i_app, ws.f0.data(), ws.a0.data());
       // Stage 1: the predictor (and the whole step of the Euler variant).
       for (unsigned int s = 0; s < n; ++s)
         if (ws.kind[s] == StateKind::rush_larsen)
@@ -449,7 +495,7 @@ namespace musculus::cell
         return;
 
       // Stage 2: the corrector.
-      model.rhs_batch(t_mid, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
+      evaluate_rhs(model, t_mid, ws.y1.data(), i_app, ws.f1.data(), ws.a1.data());
       correct_stiff(ws.chains, ws, dt);
       correct_stiff(ws.blocks, ws, dt);
       for (unsigned int s = 0; s < n; ++s)
@@ -457,13 +503,22 @@ namespace musculus::cell
           {
             // The average of the linearizations y' = a_k y + b_k (b_k = f_k - a_k y_k), solved
             // exactly: second order, and Heun's rule as a -> 0.
-            const Batch a_mean = 0.5 * (ws.a0[s] + ws.a1[s]);
-            const Batch slope =
-              0.5 * (ws.f0[s] + ws.f1[s]) + 0.5 * ws.a1[s] * (ws.y0[s] - ws.y1[s]);
-            ws.y1[s] = ws.y0[s] + dt * phi(a_mean * dt) * slope;
+            const B a_mean = 0.5 * (ws.a0[s] + ws.a1[s]);
+            const B slope  = 0.5 * (ws.f0[s] + ws.f1[s]) + 0.5 * ws.a1[s] * (ws.y0[s] - ws.y1[s]);
+            const B increment = dt * phi(a_mean * dt) * slope;
+            if constexpr (leaves_increments<B>)
+              ws.y1[s] = increment;
+            else
+              ws.y1[s] = ws.y0[s] + increment;
           }
         else if (ws.kind[s] == StateKind::explicit_step)
-          ws.y1[s] = ws.y0[s] + (0.5 * dt) * (ws.f0[s] + ws.f1[s]);
+          {
+            const B increment = (0.5 * dt) * (ws.f0[s] + ws.f1[s]);
+            if constexpr (leaves_increments<B>)
+              ws.y1[s] = increment;
+            else
+              ws.y1[s] = ws.y0[s] + increment;
+          }
         else
           ws.y1[s] = ws.f1[s];
     }
@@ -474,7 +529,7 @@ namespace musculus::cell
     /// fast_step() with a given workspace (so that repeated single-cell steps do not reallocate
     /// it).
     void fast_step(const CellModel &model,
-                   StepWorkspace &ws,
+                   StepWorkspace<Batch> &ws,
                    const double t,
                    const double dt,
                    const std::size_t n_nodes,
@@ -534,13 +589,116 @@ namespace musculus::cell
         }
     }
 
+    /**
+     * fast_step() in single precision: SingleBatch::size nodes per batch, the states read as
+     * floats, the step computed in floats, and its increments added to the double states.
+     */
+    void fast_step(const CellModel &model,
+                   StepWorkspace<SingleBatch> &ws,
+                   const double t,
+                   const double dt,
+                   const std::size_t n_nodes,
+                   const std::size_t stride,
+                   double *states,
+                   const double *i_app,
+                   const FastScheme scheme)
+    {
+      constexpr std::size_t width = SingleBatch::size;
+      const unsigned int n        = ws.n_states;
+      alignas(64) float lane[width];
+      for (std::size_t begin = 0; begin < n_nodes; begin += width)
+        {
+          // A remainder fills its unused lanes with copies of the last node (valid states, so no
+          // spurious NaN or overflow) and stores only the valid lanes.
+          const std::size_t n_lanes = std::min(width, n_nodes - begin);
+          for (unsigned int s = 0; s < n; ++s)
+            {
+              const double *state = states + s * stride + begin;
+              if (n_lanes == width)
+                for (std::size_t l = 0; l < width; ++l)
+                  lane[l] = static_cast<float>(state[l]);
+              else
+                for (std::size_t l = 0; l < width; ++l)
+                  lane[l] = static_cast<float>(state[std::min(l, n_lanes - 1)]);
+              ws.y0[s] = SingleBatch::load_aligned(lane);
+            }
+          SingleBatch current(0.0f);
+          if (i_app != nullptr)
+            {
+              for (std::size_t l = 0; l < width; ++l)
+                lane[l] = static_cast<float>(i_app[begin + std::min(l, n_lanes - 1)]);
+              current = SingleBatch::load_aligned(lane);
+            }
+
+          batch_step(model, t, dt, current, scheme, ws);
+
+          for (unsigned int s = 0; s < n; ++s)
+            {
+              ws.y1[s].store_aligned(lane);
+              double *state = states + s * stride + begin;
+              // A loop of fixed length for a whole batch, so that it is vectorized.
+              if (n_lanes == width)
+                for (std::size_t l = 0; l < width; ++l)
+                  state[l] += static_cast<double>(lane[l]);
+              else
+                for (std::size_t l = 0; l < n_lanes; ++l)
+                  state[l] += static_cast<double>(lane[l]);
+            }
+        }
+    }
+
+    /// The workspace of either precision, made on first use.
+    struct Workspaces
+    {
+      Workspaces(const CellModel &model, const CellPrecision precision)
+      {
+        if (precision == CellPrecision::single_precision)
+          {
+            if (!model.has_single_precision())
+              throw InputError("cell model '" + model.name() +
+                               "' has no single-precision kernel (the built-in shorten-fast, "
+                               "shorten-slow and hodgkin-huxley have one); use double precision");
+            single = std::make_unique<StepWorkspace<SingleBatch>>(model);
+          }
+        else
+          full = std::make_unique<StepWorkspace<Batch>>(model);
+      }
+
+      void step(const CellModel &model,
+                const double t,
+                const double dt,
+                const std::size_t n_nodes,
+                const std::size_t stride,
+                double *states,
+                const double *i_app,
+                const FastScheme scheme)
+      {
+        if (single)
+          fast_step(model, *single, t, dt, n_nodes, stride, states, i_app, scheme);
+        else
+          fast_step(model, *full, t, dt, n_nodes, stride, states, i_app, scheme);
+      }
+
+      std::unique_ptr<StepWorkspace<Batch>> full;
+      std::unique_ptr<StepWorkspace<SingleBatch>> single;
+    };
   } // namespace
+
+  std::string to_string(const CellPrecision precision)
+  {
+    return name_of(precision_names, precision);
+  }
+
+  CellPrecision cell_precision_from_string(const std::string &precision_name)
+  {
+    return value_named(precision_names, precision_name, "cell precision");
+  }
 
   StiffStepCounts fast_step_stiff_counts(const CellModel &model)
   {
-    const StepWorkspace ws(model);
+    const StepWorkspace<Batch> ws(model);
     StiffStepCounts c;
-    for (const Chain &chain : ws.chains)
+    for (const Chain<Batch> &chain : ws.chains)
       {
         // factorize(): per link mul 5, add 2, and per state one division; its first pivot mul 1,
         // add 1. solve(), twice: per link mul 3, add 2, and the last pivot mul 1.
@@ -549,7 +707,7 @@ namespace musculus::cell
         c.add += 1 + 2 * (m - 1) + 2 * (2 * (m - 1));
         c.div += m;
       }
-    for (const Block &block : ws.blocks)
+    for (const Block<Batch> &block : ws.blocks)
       {
         // factorize(): per state mul 1, add 1 (diagonal) and a division (pivot); per entry of J mul
         // 1; per elimination step k and row i of L mul 1, and per column of U mul 1, add 1.
@@ -583,19 +741,20 @@ namespace musculus::cell
                  const std::size_t stride,
                  double *states,
                  const double *i_app,
-                 const FastScheme scheme)
+                 const FastScheme scheme,
+                 const CellPrecision precision)
   {
-    StepWorkspace ws(model);
-    fast_step(model, ws, t, dt, n_nodes, stride, states, i_app, scheme);
+    Workspaces ws(model, precision);
+    ws.step(model, t, dt, n_nodes, stride, states, i_app, scheme);
   }
 
-  struct FastStepper::Workspace : StepWorkspace
+  struct FastStepper::Workspace : Workspaces
   {
-    using StepWorkspace::StepWorkspace;
+    using Workspaces::Workspaces;
   };
 
-  FastStepper::FastStepper(const CellModel &model)
-      : workspace(std::make_unique<Workspace>(model))
+  FastStepper::FastStepper(const CellModel &model, const CellPrecision precision)
+      : workspace(std::make_unique<Workspace>(model, precision))
   {
   }
 
@@ -612,15 +771,18 @@ namespace musculus::cell
                          const double *i_app,
                          const FastScheme scheme)
   {
-    fast_step(model, *workspace, t, dt, n_nodes, stride, states, i_app, scheme);
+    workspace->step(model, t, dt, n_nodes, stride, states, i_app, scheme);
   }
 
   // ---- RushLarsenIntegrator
   // --------------------------------------------------------------------------
 
-  RushLarsenIntegrator::RushLarsenIntegrator(const double dt, const FastScheme scheme)
+  RushLarsenIntegrator::RushLarsenIntegrator(const double dt,
+                                             const FastScheme scheme,
+                                             const CellPrecision precision)
       : dt(dt)
       , scheme(scheme)
+      , precision(precision)
   {
     if (!(dt > 0.0) || !std::isfinite(dt))
       throw InputError("the step of the fast cell integrator must be positive (got " +
@@ -637,7 +799,7 @@ namespace musculus::cell
     // steps land exactly on the edges and on t_end).
     std::vector<double> stops = model.own_stimulus_edges(t_begin, t_end);
     stops.push_back(t_end);
-    StepWorkspace ws(model);
+    Workspaces ws(model, precision);
     double t = t_begin;
     for (const double stop : stops)
       {
@@ -649,7 +811,7 @@ namespace musculus::cell
         for (long k = 0; k < n_steps; ++k)
           {
             // One cell in every lane: the same kernel as fast_step().
-            fast_step(model, ws, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
+            ws.step(model, t + k * h, h, 1, 1, y.data(), &i_app, scheme);
             ++steps;
           }
         t = stop;

@@ -17,6 +17,11 @@ namespace musculus::cell
                                           const Batch &,
                                           Batch *,
                                           Batch *);
+  template void hodgkin_huxley_rhs<SingleBatch>(const HodgkinHuxleyParameters &,
+                                                const SingleBatch *,
+                                                const SingleBatch &,
+                                                SingleBatch *,
+                                                SingleBatch *);
 
   const std::vector<VariableInfo> &HodgkinHuxleyModel::state_info() const
   {
@@ -109,6 +114,16 @@ namespace musculus::cell
                                      Batch *a) const
   {
     hodgkin_huxley_rhs<Batch>(prm, y, i_app + Batch(own_stimulus_current(t)), dydt, a);
+  }
+
+  void HodgkinHuxleyModel::rhs_batch_single(const double t,
+                                            const SingleBatch *y,
+                                            const SingleBatch &i_app,
+                                            SingleBatch *dydt,
+                                            SingleBatch *a) const
+  {
+    hodgkin_huxley_rhs<SingleBatch>(
+      prm, y, i_app + SingleBatch(static_cast<float>(own_stimulus_current(t))), dydt, a);
   }
 
   std::vector<bool> HodgkinHuxleyModel::rush_larsen_states() const

@@ -75,6 +75,12 @@ namespace musculus::cell
                    const Batch &i_app,
                    Batch *dydt,
                    Batch *a = nullptr) const override;
+    bool has_single_precision() const override { return true; }
+    void rhs_batch_single(double t,
+                          const SingleBatch *y,
+                          const SingleBatch &i_app,
+                          SingleBatch *dydt,
+                          SingleBatch *a = nullptr) const override;
     std::vector<bool> rush_larsen_states() const override;
 
     const HodgkinHuxleyParameters &parameters() const { return prm; }

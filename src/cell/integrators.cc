@@ -188,12 +188,15 @@ namespace musculus::cell
 
   std::unique_ptr<CellIntegrator> make_cell_integrator(const std::string &integrator_name,
                                                        const double dt,
-                                                       const CvodeOptions &options)
+                                                       const CvodeOptions &options,
+                                                       const CellPrecision precision)
   {
     if (integrator_name == "cvode")
       return std::make_unique<CvodeIntegrator>(options);
     if (integrator_name == "rush-larsen-heun" || integrator_name == "rush-larsen-euler")
-      return std::make_unique<RushLarsenIntegrator>(dt, fast_scheme_from_string(integrator_name));
+      return std::make_unique<RushLarsenIntegrator>(dt,
+                                                    fast_scheme_from_string(integrator_name),
+                                                    precision);
     throw InputError("unknown cell integrator '" + integrator_name +
                      "' (valid: cvode, rush-larsen-heun, rush-larsen-euler)");
   }

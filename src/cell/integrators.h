@@ -56,6 +56,22 @@ namespace musculus::cell
    */
   constexpr double default_fast_dt = 2.5e-3;
 
+  /**
+   * The floating-point type the fast scheme computes in. The states are kept in double either way;
+   * single precision computes each step in floats (SingleBatch, twice the lanes of Batch) and adds
+   * its increments to the states in double (src/cell/README.md, "Single precision").
+   */
+  enum class CellPrecision
+  {
+    double_precision,
+    single_precision
+  };
+
+  /// "double" / "single".
+  std::string to_string(CellPrecision precision);
+  /// Inverse of to_string(); InputError listing the valid names otherwise.
+  CellPrecision cell_precision_from_string(const std::string &name);
+
   /// "rush-larsen-euler" / "rush-larsen-heun".
   std::string to_string(FastScheme scheme);
   /// Inverse of to_string(); InputError listing the valid names otherwise.
@@ -69,7 +85,8 @@ namespace musculus::cell
    * positive, the cell model's units; null means 0), held constant over the step. @p t is the time
    * at the start of the step (it matters only for the model's own stimulus, normally none inside a
    * fibre). Updates @p states in place. Thread-safe for disjoint node ranges (the model is only
-   * read).
+   * read). @p precision: what the step computes in (CellPrecision; InputError for single if the
+   * model has no single-precision kernel).
    */
   void fast_step(const CellModel &model,
                  double t,
@@ -78,7 +95,8 @@ namespace musculus::cell
                  std::size_t stride,
                  double *states,
                  const double *i_app,
-                 FastScheme scheme = default_fast_scheme);
+                 FastScheme scheme       = default_fast_scheme,
+                 CellPrecision precision = CellPrecision::double_precision);
 
   /// Arithmetic of the linearly implicit part of one fast step (rush-larsen-heun), per node.
   struct StiffStepCounts
@@ -101,7 +119,9 @@ namespace musculus::cell
   class FastStepper
   {
   public:
-    explicit FastStepper(const CellModel &model);
+    /// InputError if @p precision is single and @p model has no single-precision kernel.
+    explicit FastStepper(const CellModel &model,
+                         CellPrecision precision = CellPrecision::double_precision);
     ~FastStepper();
     FastStepper(FastStepper &&) noexcept;
     FastStepper &operator=(FastStepper &&) noexcept;
@@ -188,8 +208,9 @@ namespace musculus::cell
   class RushLarsenIntegrator : public CellIntegrator
   {
   public:
-    explicit RushLarsenIntegrator(double dt         = default_fast_dt,
-                                  FastScheme scheme = default_fast_scheme);
+    explicit RushLarsenIntegrator(double dt               = default_fast_dt,
+                                  FastScheme scheme       = default_fast_scheme,
+                                  CellPrecision precision = CellPrecision::double_precision);
 
     std::string name() const override { return to_string(scheme); }
     void advance(const CellModel &model,
@@ -205,6 +226,7 @@ namespace musculus::cell
   private:
     double dt;
     FastScheme scheme;
+    CellPrecision precision;
     long steps = 0;
   };
 
@@ -213,13 +235,14 @@ namespace musculus::cell
   std::vector<std::string> cell_integrator_names();
 
   /**
-   * An integrator by name; @p dt is the step of the fast schemes (ignored by CVODE). InputError for
-   * an unknown name or a step that is not positive.
+   * An integrator by name; @p dt and @p precision are the step and the precision of the fast
+   * schemes (ignored by CVODE). InputError for an unknown name or a step that is not positive.
    */
   std::unique_ptr<CellIntegrator>
   make_cell_integrator(const std::string &name,
                        double dt                   = default_fast_dt,
-                       const CvodeOptions &options = CvodeOptions());
+                       const CvodeOptions &options = CvodeOptions(),
+                       CellPrecision precision     = CellPrecision::double_precision);
 
   /// Default relaxation time (ms) of doc/model.md section 4: the quiet first 100 ms of the
   /// published drive.

@@ -3,12 +3,13 @@
 #include "cell/cell_model.h"
 
 #include <cmath>
+#include <type_traits>
 
 /**
  * The few mathematical functions the cell kernels need, overloaded for `double` and for
- * cell::Batch, so that one kernel written as `template <typename Number>` serves both (STYLE.md,
- * "Interfaces"). Functions of a `double` are the standard ones; those of a Batch are xsimd's, lane
- * by lane.
+ * cell::Batch and cell::SingleBatch, so that one kernel written as `template <typename Number>`
+ * serves all three (STYLE.md, "Interfaces"). Functions of a `double` are the standard ones; those
+ * of a batch are xsimd's, lane by lane.
  */
 namespace musculus::cell::math
 {
@@ -17,6 +18,10 @@ namespace musculus::cell::math
     return std::exp(x);
   }
   inline Batch exp(const Batch &x)
+  {
+    return xsimd::exp(x);
+  }
+  inline SingleBatch exp(const SingleBatch &x)
   {
     return xsimd::exp(x);
   }
@@ -29,12 +34,20 @@ namespace musculus::cell::math
   {
     return xsimd::log(x);
   }
+  inline SingleBatch log(const SingleBatch &x)
+  {
+    return xsimd::log(x);
+  }
 
   inline double abs(const double x)
   {
     return std::abs(x);
   }
   inline Batch abs(const Batch &x)
+  {
+    return xsimd::abs(x);
+  }
+  inline SingleBatch abs(const SingleBatch &x)
   {
     return xsimd::abs(x);
   }
@@ -48,6 +61,10 @@ namespace musculus::cell::math
   {
     return xsimd::select(x > Batch(0.0), Batch(1.0), Batch(0.0));
   }
+  inline SingleBatch heaviside(const SingleBatch &x)
+  {
+    return xsimd::select(x > SingleBatch(0.0f), SingleBatch(1.0f), SingleBatch(0.0f));
+  }
 
   /// max(x, 0): the CellML piecewise `{x if x > 0; otherwise 0}`.
   inline double positive_part(const double x)
@@ -57,6 +74,10 @@ namespace musculus::cell::math
   inline Batch positive_part(const Batch &x)
   {
     return xsimd::select(x > Batch(0.0), x, Batch(0.0));
+  }
+  inline SingleBatch positive_part(const SingleBatch &x)
+  {
+    return xsimd::select(x > SingleBatch(0.0f), x, SingleBatch(0.0f));
   }
 
   /// @p small where |@p u| < @p threshold, else @p regular (both are evaluated).
@@ -70,11 +91,33 @@ namespace musculus::cell::math
   {
     return xsimd::select(xsimd::abs(u) < Batch(threshold), small, regular);
   }
+  inline SingleBatch select_small(const SingleBatch &u,
+                                  const double threshold,
+                                  const SingleBatch &small,
+                                  const SingleBatch &regular)
+  {
+    return xsimd::select(xsimd::abs(u) < SingleBatch(static_cast<float>(threshold)),
+                         small,
+                         regular);
+  }
 
   /// Below this |argument| the removable singularities below are evaluated by their Taylor
   /// expansion. The literal formula loses about eps/|u| relative accuracy there, the expansion errs
   /// by O(u^2).
   constexpr double singularity_threshold = 1e-6;
+  /**
+   * The same for floats: where the literal formula's error eps/|u| (eps = 6e-8) meets the
+   * expansion's u^2/12, so that both err by less than 1e-5 relative (with 1e-6 the literal formula
+   * would err by 6 % near it).
+   */
+  constexpr double single_singularity_threshold = 1e-2;
+  /// The threshold for @p Number.
+  template <typename Number>
+  constexpr double singularity_threshold_of()
+  {
+    return std::is_same_v<Number, SingleBatch> ? single_singularity_threshold
+                                               : singularity_threshold;
+  }
 
   /**
    * \f$ d / (1 - \exp(-d/K)) \f$, the rate-function form of the HH-type opening rates, with its
@@ -84,7 +127,10 @@ namespace musculus::cell::math
   Number linoid(const Number &d, const double K, const double inverse_K)
   {
     const Number u = d * inverse_K;
-    return select_small(u, singularity_threshold, K * (1.0 + 0.5 * u), d / (1.0 - exp(-u)));
+    return select_small(u,
+                        singularity_threshold_of<Number>(),
+                        K * (1.0 + 0.5 * u),
+                        d / (1.0 - exp(-u)));
   }
   /// linoid() with the reciprocal of K computed here.
   template <typename Number>
@@ -109,7 +155,7 @@ namespace musculus::cell::math
                   const double v_over_z)
   {
     return select_small(z,
-                        singularity_threshold,
+                        singularity_threshold_of<Number>(),
                         -v_over_z * ((c_1 - c_2) - 0.5 * z * (c_1 + c_2)),
                         v * ((c_1 - c_2 * e_z) / (1.0 - e_z)));
   }

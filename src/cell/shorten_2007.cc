@@ -19,6 +19,12 @@ namespace musculus::cell
                                         const Batch &,
                                         Batch *,
                                         Batch *);
+  template void shorten_2007_rhs<SingleBatch>(const ShortenParameters &,
+                                              const ShortenReciprocals &,
+                                              const SingleBatch *,
+                                              const SingleBatch &,
+                                              SingleBatch *,
+                                              SingleBatch *);
 
   ShortenVolumes::ShortenVolumes(const ShortenParameters &prm)
   {
@@ -109,6 +115,20 @@ namespace musculus::cell
       shorten_2007_rhs<Batch>(prm, inverse, y, i_app, dydt, a);
     else
       shorten_2007_rhs<Batch>(prm, inverse, y, i_app + Batch(i_own), dydt, a);
+  }
+
+  void ShortenModel::rhs_batch_single(const double t,
+                                      const SingleBatch *y,
+                                      const SingleBatch &i_app,
+                                      SingleBatch *dydt,
+                                      SingleBatch *a) const
+  {
+    const double i_own = own_stimulus_current(t);
+    if (i_own == 0.0)
+      shorten_2007_rhs<SingleBatch>(prm, inverse, y, i_app, dydt, a);
+    else
+      shorten_2007_rhs<SingleBatch>(
+        prm, inverse, y, i_app + SingleBatch(static_cast<float>(i_own)), dydt, a);
   }
 
   std::vector<bool> ShortenModel::rush_larsen_states() const

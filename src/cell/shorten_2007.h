@@ -350,6 +350,12 @@ namespace musculus::cell
                    const Batch &i_app,
                    Batch *dydt,
                    Batch *a = nullptr) const override;
+    bool has_single_precision() const override { return true; }
+    void rhs_batch_single(double t,
+                          const SingleBatch *y,
+                          const SingleBatch &i_app,
+                          SingleBatch *dydt,
+                          SingleBatch *a = nullptr) const override;
     std::vector<bool> rush_larsen_states() const override;
     std::vector<std::vector<unsigned int>> stiff_chains() const override;
     std::vector<std::pair<unsigned int, unsigned int>> stiff_cross_links() const override;

@@ -54,54 +54,88 @@ namespace musculus::coupling
     return range;
   }
 
+  namespace
+  {
+    /// The cache key of @p cell's tetanus.
+    std::string
+    cache_key(const fiber::FibreCellModel &cell, const double rate_hz, const double duration_ms)
+    {
+      std::ostringstream key;
+      key.precision(12);
+      key << cell.type << " model=" << cell.model_name << " C_m=" << cell.cable.C_m
+          << " rest=" << cell.rest.describe() << " rate=" << rate_hz << " duration=" << duration_ms;
+      return key.str();
+    }
+
+    /// The cache file's entries; empty if it is missing or damaged (a damaged cache is recomputed,
+    /// not an error).
+    nlohmann::json read_cache(const std::string &cache_file)
+    {
+      if (cache_file.empty() || !std::filesystem::exists(cache_file))
+        return nlohmann::json::object();
+      try
+        {
+          std::ifstream in(cache_file);
+          nlohmann::json cache = nlohmann::json::parse(in);
+          return cache.is_object() ? cache : nlohmann::json::object();
+        }
+      catch (const std::exception &)
+        {
+          return nlohmann::json::object();
+        }
+    }
+  } // namespace
+
+  std::optional<A2Range> cached_A2_lookup(const fiber::FibreCellModel &cell,
+                                          const double rate_hz,
+                                          const double duration_ms,
+                                          const std::string &cache_file)
+  {
+    const nlohmann::json cache = read_cache(cache_file);
+    const std::string key      = cache_key(cell, rate_hz, duration_ms);
+    if (!cache.contains(key))
+      return std::nullopt;
+    return A2Range{cache[key]["A2_max_uM"].get<double>(), cache[key]["A2_rest_uM"].get<double>()};
+  }
+
+  void store_A2_range(const fiber::FibreCellModel &cell,
+                      const double rate_hz,
+                      const double duration_ms,
+                      const std::string &cache_file,
+                      const A2Range &range)
+  {
+    if (cache_file.empty())
+      return;
+    nlohmann::json cache                         = read_cache(cache_file);
+    cache[cache_key(cell, rate_hz, duration_ms)] = {{"type", cell.type},
+                                                    {"C_m_uF_per_mm2", cell.cable.C_m},
+                                                    {"model", cell.model_name},
+                                                    {"rest_state", cell.rest.describe()},
+                                                    {"rate_hz", rate_hz},
+                                                    {"duration_ms", duration_ms},
+                                                    {"A2_max_uM", range.A2_max},
+                                                    {"A2_rest_uM", range.A2_rest}};
+    io::AtomicFile file(cache_file);
+    file.stream() << cache.dump(2) << '\n';
+    file.commit();
+  }
+
   A2Range cached_A2_range(const fiber::FibreCellModel &cell,
                           const double rate_hz,
                           const double duration_ms,
                           const std::string &cache_file,
                           bool *computed)
   {
-    std::ostringstream key;
-    key.precision(12);
-    key << cell.type << " model=" << cell.model_name << " C_m=" << cell.cable.C_m
-        << " rest=" << cell.rest.describe() << " rate=" << rate_hz << " duration=" << duration_ms;
-
-    nlohmann::json cache = nlohmann::json::object();
-    if (!cache_file.empty() && std::filesystem::exists(cache_file))
+    if (const auto cached = cached_A2_lookup(cell, rate_hz, duration_ms, cache_file))
       {
-        try
-          {
-            std::ifstream in(cache_file);
-            cache = nlohmann::json::parse(in);
-          }
-        catch (const std::exception &)
-          {
-            cache = nlohmann::json::object(); // a damaged cache is recomputed, not an error
-          }
-        if (cache.contains(key.str()))
-          {
-            if (computed)
-              *computed = false;
-            return {cache[key.str()]["A2_max_uM"].get<double>(),
-                    cache[key.str()]["A2_rest_uM"].get<double>()};
-          }
+        if (computed)
+          *computed = false;
+        return *cached;
       }
     const A2Range range = tetanus_A2_range(cell, rate_hz, duration_ms);
     if (computed)
       *computed = true;
-    if (!cache_file.empty())
-      {
-        cache[key.str()] = {{"type", cell.type},
-                            {"C_m_uF_per_mm2", cell.cable.C_m},
-                            {"model", cell.model_name},
-                            {"rest_state", cell.rest.describe()},
-                            {"rate_hz", rate_hz},
-                            {"duration_ms", duration_ms},
-                            {"A2_max_uM", range.A2_max},
-                            {"A2_rest_uM", range.A2_rest}};
-        io::AtomicFile file(cache_file);
-        file.stream() << cache.dump(2) << '\n';
-        file.commit();
-      }
+    store_A2_range(cell, rate_hz, duration_ms, cache_file, range);
     return range;
   }
 } // namespace musculus::coupling

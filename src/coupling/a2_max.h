@@ -2,6 +2,7 @@
 
 #include "fiber/fibre_type.h"
 
+#include <optional>
 #include <string>
 
 namespace musculus::coupling
@@ -35,4 +36,15 @@ namespace musculus::coupling
                           double duration_ms,
                           const std::string &cache_file,
                           bool *computed = nullptr);
+  /// The entry of cached_A2_range() in @p cache_file, if there is one.
+  std::optional<A2Range> cached_A2_lookup(const fiber::FibreCellModel &cell,
+                                          double rate_hz,
+                                          double duration_ms,
+                                          const std::string &cache_file);
+  /// Adds (or replaces) the entry of cached_A2_range() in @p cache_file (nothing if it is empty).
+  void store_A2_range(const fiber::FibreCellModel &cell,
+                      double rate_hz,
+                      double duration_ms,
+                      const std::string &cache_file,
+                      const A2Range &range);
 } // namespace musculus::coupling

@@ -12,7 +12,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <future>
 #include <iostream>
+#include <optional>
 
 namespace musculus::coupling::setup
 {
@@ -203,7 +205,37 @@ namespace musculus::coupling::setup
     const unsigned int m      = pool.motor_units.size();
     io::create_directories(output_dir);
     std::array<A2Range, 2> range;
-    const double given[2] = {p.coupling.A2_max_slow, p.coupling.A2_max_fast};
+    const double given[2]        = {p.coupling.A2_max_slow, p.coupling.A2_max_fast};
+    const std::string cache_file = output_dir + "/a2_max.json";
+    const double rate = p.coupling.tetanus_rate, duration = p.coupling.tetanus_duration;
+    // The tetani of the types that occur, have no given A2 max and none in the cache; two are
+    // computed side by side unless General/Threads is 1 (a single cell each, 1 s apiece in the
+    // default run), then cached.
+    std::array<std::optional<A2Range>, 2> found;
+    for (unsigned int k = 0; k < 2; ++k)
+      {
+        const bool used = k == 0 ? pool.n_slow > 0 : pool.n_slow < m;
+        computed[k]     = false;
+        if (given[k] <= 0 && used)
+          {
+            found[k]    = cached_A2_lookup(cells[k], rate, duration, cache_file);
+            computed[k] = !found[k];
+          }
+      }
+    if (computed[0] && computed[1] && p.n_threads != 1)
+      {
+        auto slow = std::async(std::launch::async,
+                               [&] { return tetanus_A2_range(cells[0], rate, duration); });
+        found[1]  = tetanus_A2_range(cells[1], rate, duration);
+        found[0]  = slow.get();
+      }
+    for (unsigned int k = 0; k < 2; ++k)
+      if (computed[k])
+        {
+          if (!found[k])
+            found[k] = tetanus_A2_range(cells[k], rate, duration);
+          store_A2_range(cells[k], rate, duration, cache_file, *found[k]);
+        }
     for (unsigned int k = 0; k < 2; ++k)
       {
         const unsigned int a2 = cells[k].model->state_index("A_2");
@@ -212,19 +244,14 @@ namespace musculus::coupling::setup
         else
           {
             // Only the types that occur need a tetanus.
-            const bool used = k == 0 ? pool.n_slow > 0 : pool.n_slow < m;
-            if (!used)
+            if (!found[k])
               {
                 range[k] = {1.0, cells[k].rest_state[a2]};
                 continue;
               }
+            range[k] = *found[k];
             if (log)
-              *log << "  A_2^max of " << type_names[k] << " fibres: " << std::flush;
-            range[k] = cached_A2_range(cells[k],
-                                       p.coupling.tetanus_rate,
-                                       p.coupling.tetanus_duration,
-                                       output_dir + "/a2_max.json",
-                                       &computed[k]);
+              *log << "  A_2^max of " << type_names[k] << " fibres: ";
             if (log)
               *log << range[k].A2_max << " uM (rest " << range[k].A2_rest << " uM"
                    << (computed[k] ? ", tetanus" : ", cached") << ")" << std::endl;

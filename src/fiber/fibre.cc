@@ -92,7 +92,17 @@ namespace musculus::fiber
     if (*std::max_element(w.begin(), w.end()) == 0)
       stimulus_weight[static_cast<unsigned int>(std::round(centre / spacing()))] = 1;
     cell_scheme = cell::fast_scheme_from_string(fibre_spec.numerics.cell_scheme);
-    stepper     = std::make_unique<cell::FastStepper>(*cell_model);
+    const std::string &precision_name = fibre_spec.numerics.cell_precision;
+    const cell::CellPrecision precision =
+      precision_name == "auto"
+        ? (cell_model->has_single_precision() ? cell::CellPrecision::single_precision
+                                              : cell::CellPrecision::double_precision)
+        : cell::cell_precision_from_string(precision_name);
+    if (precision == cell::CellPrecision::single_precision && !cell_model->has_single_precision())
+      throw InputError("Fibres/Cell precision = single: cell model '" + cell_model->name() +
+                       "' has no single-precision kernel (the built-in shorten-fast, shorten-slow "
+                       "and hodgkin-huxley have one); set Cell precision = double or auto");
+    stepper = std::make_unique<cell::FastStepper>(*cell_model, precision);
     i_app.assign(n_padded, 0.0);
     detectors.resize(n);
     ap_count.assign(n, 0);

@@ -156,6 +156,16 @@ namespace musculus::fiber
         "first-order Euler, exponential for the gating variables, linearly implicit "
         "for the stiff Ca2+ exchanges.");
       prm.declare_entry(
+        "Cell precision",
+        entry_text(defaults.numerics.cell_precision),
+        Selection("auto|single|double"),
+        "What the cell step computes in: single (floats, twice the SIMD lanes; the states and "
+        "the diffusion stay double, and each step's increments are added in double; for the "
+        "built-in Shorten and Hodgkin-Huxley models), double, or auto: single where the cell "
+        "model has a single-precision kernel, double for a CellML model. Single follows double "
+        "to 1e-7 of the A_2 peak along a fibre and is 1.9 times faster per cell step "
+        "(src/cell/README.md, Single precision).");
+      prm.declare_entry(
         "Rest time step",
         entry_text(defaults.numerics.rest_time_step),
         Double(0),
@@ -226,6 +236,7 @@ namespace musculus::fiber
     numerics.time_step = prm.get_double("Time step");
     numerics.cell_time_step     = prm.get_double("Cell time step");
     numerics.cell_scheme        = prm.get("Cell scheme");
+    numerics.cell_precision     = prm.get("Cell precision");
     numerics.rest_time_step     = prm.get_double("Rest time step");
     numerics.rest_threshold     = prm.get_double("Rest threshold");
     numerics.reference_rtol     = prm.get_double("Reference relative tolerance");

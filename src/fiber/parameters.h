@@ -83,6 +83,10 @@ namespace musculus::fiber
     double cell_time_step = 0.005;
     /// The cell model's fast scheme (cell::fast_step): "rush-larsen-heun" or "rush-larsen-euler".
     std::string cell_scheme = "rush-larsen-heun";
+    /// What the cell step computes in (cell::CellPrecision; the states stay double): "single",
+    /// "double", or "auto" (single where the cell model has a single-precision kernel, the
+    /// built-in models; double for CellML models). src/cell/README.md, "Single precision".
+    std::string cell_precision = "auto";
     /// Cell step of quiescent blocks, splitting step of a quiescent fibre (ms); equal to time_step
     /// switches both off. 0.04: 1e-3 of the A_2 peak in a fibre, within the stability bound of the
     /// cell scheme at rest (0.12 ms) since the Ca2+ network is implicit (src/fiber/README.md).

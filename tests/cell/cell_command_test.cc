@@ -5,6 +5,7 @@
 
 #include "io/csv.h"
 
+#include <cmath>
 #include <cstdio>
 
 using musculus::testing::program;
@@ -112,6 +113,43 @@ TEST(CellCommand, UnknownIntegratorAndStimulus)
   EXPECT_NE(output.find("unknown cell integrator"), std::string::npos) << output;
   output = expect_failure("--stimulus double --output " + temp_file("x.csv"));
   EXPECT_NE(output.find("unknown stimulus"), std::string::npos) << output;
+}
+
+// If this fails, --precision single does not run the fast integrator in floats (the twitch's A_2
+// must follow the double run's within 1e-5 of its peak, and differ from it: a flag that changed
+// nothing would give the same bits), or an unknown precision is accepted.
+TEST(CellCommand, SinglePrecision)
+{
+  std::vector<std::vector<std::vector<double>>> a_2(2);
+  const std::string precision[2] = {"double", "single"};
+  for (unsigned int k = 0; k < 2; ++k)
+    {
+      const std::string file = temp_file("precision_" + precision[k] + ".csv");
+      std::string output;
+      ASSERT_EQ(run_command(program() +
+                              " cell --model shorten-fast --duration 20 --output-interval 0.5 "
+                              "--stimulus single --integrator rush-larsen-heun --precision " +
+                              precision[k] + " --output " + file,
+                            &output),
+                0)
+        << output;
+      const auto table = musculus::io::read_csv(file, {"t", "A_2"});
+      for (const auto &row : table.rows)
+        a_2[k].push_back({row[0], row[table.column("A_2")]});
+      std::remove(file.c_str());
+    }
+  ASSERT_EQ(a_2[0].size(), a_2[1].size());
+  double peak = 0, max_diff = 0;
+  for (std::size_t i = 0; i < a_2[0].size(); ++i)
+    {
+      peak     = std::max(peak, a_2[0][i][1]);
+      max_diff = std::max(max_diff, std::abs(a_2[0][i][1] - a_2[1][i][1]));
+    }
+  EXPECT_GT(max_diff, 0.0);
+  EXPECT_LT(max_diff, 1e-5 * peak);
+  const auto output =
+    expect_failure("--integrator rush-larsen-heun --precision half --output " + temp_file("x.csv"));
+  EXPECT_NE(output.find("cell precision"), std::string::npos) << output;
 }
 
 // If this fails, --steady-state does not start from the rest state of doc/model.md section 4 (the

@@ -10,6 +10,7 @@
 #include "io/input_error.h"
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <set>
 
@@ -197,6 +198,103 @@ TEST(CellModel, BatchEqualsScalarLaneByLane)
             }
         }
     }
+}
+
+// If this fails, the single-precision instantiation of the kernel (Fibres/Cell precision = single)
+// does not compute the model's right-hand side: each lane must follow the double kernel to the
+// accuracy of floats. The scale of a state's error is the largest |dy/dt| of that state over the
+// twitch's states (its derivative is a sum of terms of that order, and a float rounds each to 6e-8
+// of itself), and the error must stay below 2e-4 of it [measured: below 2e-5; the largest near the
+// removable singularities of the GHK fluxes and rate functions, evaluated in floats].
+TEST(CellModel, SinglePrecisionFollowsTheDoubleKernel)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow", "hodgkin-huxley"})
+    {
+      auto model = make_cell_model(name);
+      ASSERT_TRUE(model->has_single_precision()) << name;
+      const auto states            = twitch_states(*model);
+      const unsigned int n         = model->n_states();
+      const unsigned int n_coeff   = model->n_linearization_coefficients();
+      constexpr unsigned int width = SingleBatch::size;
+      std::vector<SingleBatch> y(n), f(n), a(n_coeff);
+      alignas(64) float lane[width], current[width];
+      for (unsigned int s = 0; s < n; ++s)
+        {
+          for (unsigned int l = 0; l < width; ++l)
+            lane[l] = static_cast<float>(states[l % states.size()][s]);
+          y[s] = SingleBatch::load_aligned(lane);
+        }
+      for (unsigned int l = 0; l < width; ++l)
+        current[l] = 5.0f * static_cast<float>(l);
+      model->rhs_batch_single(
+        0.0, y.data(), SingleBatch::load_aligned(current), f.data(), a.data());
+
+      // The double kernel at the same (float-rounded) states, lane by lane.
+      std::vector<std::vector<double>> f_double(width), a_double(width);
+      std::vector<double> f_scale(n, 0.0), a_scale(n_coeff, 0.0);
+      for (unsigned int l = 0; l < width; ++l)
+        {
+          std::vector<Batch> yd(n), fd(n), ad(n_coeff);
+          for (unsigned int s = 0; s < n; ++s)
+            yd[s] = Batch(static_cast<double>(static_cast<float>(states[l % states.size()][s])));
+          model->rhs_batch(
+            0.0, yd.data(), Batch(static_cast<double>(current[l])), fd.data(), ad.data());
+          for (unsigned int s = 0; s < n; ++s)
+            {
+              f_double[l].push_back(fd[s].get(0));
+              f_scale[s] = std::max(f_scale[s], std::abs(fd[s].get(0)));
+            }
+          for (unsigned int c = 0; c < n_coeff; ++c)
+            {
+              a_double[l].push_back(ad[c].get(0));
+              a_scale[c] = std::max(a_scale[c], std::abs(ad[c].get(0)));
+            }
+        }
+      double worst = 0;
+      for (unsigned int l = 0; l < width; ++l)
+        {
+          for (unsigned int s = 0; s < n; ++s)
+            {
+              f[s].store_aligned(lane);
+              const double error = std::abs(lane[l] - f_double[l][s]);
+              worst              = std::max(worst, error / std::max(f_scale[s], 1e-30));
+              EXPECT_LE(error, 2e-4 * f_scale[s])
+                << name << " state " << model->state_info()[s].name << " lane " << l;
+            }
+          for (unsigned int c = 0; c < n_coeff; ++c)
+            {
+              a[c].store_aligned(lane);
+              EXPECT_LE(std::abs(lane[l] - a_double[l][c]), 2e-4 * a_scale[c])
+                << name << " coefficient " << c << " lane " << l;
+            }
+        }
+      std::cout << name << ": largest error of dy/dt over its scale " << worst << "\n";
+    }
+}
+
+// If this fails, a single-precision step is asked of a model without a single-precision kernel and
+// not refused with a message naming the model.
+TEST(CellModel, SinglePrecisionRefusedWithoutItsKernel)
+{
+  struct Decay : HodgkinHuxleyModel
+  {
+    bool has_single_precision() const override { return false; }
+    std::string name() const override { return "decay"; }
+  } model;
+  try
+    {
+      FastStepper stepper(model, CellPrecision::single_precision);
+      FAIL() << "no exception";
+    }
+  catch (const InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("'decay' has no single-precision kernel"),
+                std::string::npos)
+        << e.what();
+    }
+  EXPECT_EQ(cell_precision_from_string("single"), CellPrecision::single_precision);
+  EXPECT_EQ(to_string(CellPrecision::double_precision), "double");
+  EXPECT_THROW(cell_precision_from_string("half"), InputError);
 }
 
 // If this fails, the Rush–Larsen coefficient of some state is not d f_s / d y_s (checked by a

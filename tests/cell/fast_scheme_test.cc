@@ -51,11 +51,12 @@ namespace
   /// Errors of the fast scheme at step @p dt on the 100 ms twitch against CVODE.
   TwitchErrors twitch_errors(const std::string &name,
                              const double dt,
-                             const FastScheme scheme = default_fast_scheme)
+                             const FastScheme scheme       = default_fast_scheme,
+                             const CellPrecision precision = CellPrecision::double_precision)
   {
     auto model = make_cell_model(name);
     model->set_own_stimulus(OwnStimulus::single);
-    RushLarsenIntegrator fast(dt, scheme);
+    RushLarsenIntegrator fast(dt, scheme, precision);
     const auto &reference = reference_twitch(*model);
     const auto result =
       musculus::testing::integrate(*model, fast, model->initial_state(), 100.0, 0.01);
@@ -200,6 +201,62 @@ TEST(FastScheme, FollowsTheModelAtRest)
       for (unsigned int s = 0; s < model->n_states(); ++s)
         EXPECT_LE(std::abs(y_fast[s] - y_ref[s]), 1e-6 * (std::abs(y_ref[s]) + 1e-3))
           << name << " " << model->state_info()[s].name;
+    }
+}
+
+// If this fails, the single-precision step (Fibres/Cell precision = single) is not as accurate as
+// the double one on the twitch against CVODE: the tolerances of FastTwitchAgreesWithCvode at the
+// default step, and at it and at the fibres' 5e-3 ms within 10 % (plus 0.005 mV, 2e-5 of the A_2
+// peak) of the double step's own errors [measured: the same errors to 3-4 digits, e.g. max |dvS|
+// 0.22806 (double) and 0.22809 mV (single) for the fast type at 5e-3 ms].
+TEST(FastScheme, SinglePrecisionTwitchAgreesWithCvode)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    for (const double dt : {default_fast_dt, 5e-3})
+      {
+        const TwitchErrors d = twitch_errors(name, dt);
+        const TwitchErrors f =
+          twitch_errors(name, dt, default_fast_scheme, CellPrecision::single_precision);
+        std::cout << name << " dt " << dt << ": max |dvS| " << d.max_dvS << " (double) "
+                  << f.max_dvS << " (single), max |dA_2| / peak " << d.max_dA_2_relative << " "
+                  << f.max_dA_2_relative << "\n";
+        if (dt == default_fast_dt)
+          {
+            EXPECT_LE(f.max_dvS, 0.15) << name;
+            EXPECT_LE(f.peak_vS_error, 0.05) << name;
+            EXPECT_LE(f.peak_time_error, 0.02 + 1e-12) << name;
+            EXPECT_LE(f.max_dA_2_relative, 5e-4) << name;
+          }
+        EXPECT_LE(f.peak_time_error, d.peak_time_error + 1e-12) << name << " dt " << dt;
+        EXPECT_LE(f.max_dvS, 1.1 * d.max_dvS + 0.005) << name << " dt " << dt;
+        EXPECT_LE(f.max_dA_2_relative, 1.1 * d.max_dA_2_relative + 2e-5) << name << " dt " << dt;
+      }
+}
+
+// If this fails, single precision drifts where the model rests: from the relaxed state, 1 s at the
+// fibres' rest step 0.04 ms, every state within 1e-5 of its size (plus 1e-6) of the double step's
+// [measured: below 1e-6], so that float rounding, repeated 25,000 times, does not move a slow
+// state.
+TEST(FastScheme, SinglePrecisionFollowsTheDoubleStepAtRest)
+{
+  for (const std::string name : {"shorten-fast", "shorten-slow"})
+    {
+      auto model                  = make_cell_model(name);
+      const std::vector<double> y = relaxed_initial_state(*model);
+      RushLarsenIntegrator full(0.04),
+        single(0.04, default_fast_scheme, CellPrecision::single_precision);
+      std::vector<double> y_double = y, y_single = y;
+      full.advance(*model, 0.0, 1000.0, 0.0, y_double);
+      single.advance(*model, 0.0, 1000.0, 0.0, y_single);
+      double worst = 0;
+      for (unsigned int s = 0; s < model->n_states(); ++s)
+        {
+          const double error = std::abs(y_single[s] - y_double[s]);
+          worst              = std::max(worst, error / (std::abs(y_double[s]) + 1e-1));
+          EXPECT_LE(error, 1e-5 * std::abs(y_double[s]) + 1e-6)
+            << name << " " << model->state_info()[s].name;
+        }
+      std::cout << name << ": largest difference over (|y| + 0.1) " << worst << "\n";
     }
 }
 

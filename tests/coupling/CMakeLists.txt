@@ -1,5 +1,5 @@
 musculus_add_test(test_coupling
-  SOURCES activation_transfer_test.cc distribution_test.cc homogenization_test.cc parameters_test.cc representative_fibres_test.cc smoothness_test.cc
+  SOURCES a2_max_test.cc activation_transfer_test.cc distribution_test.cc homogenization_test.cc parameters_test.cc representative_fibres_test.cc smoothness_test.cc
   LIBS musculus::coupling
   LABELS unit quick)
 # The short coupled run of scenarios/quick.prm (about 15 s per run; the binary runs it twice).

@@ -164,7 +164,8 @@ namespace
   // A fibre that fails while the last step's mechanics is solved beside it (a rest step far beyond
   // the cell scheme's bound: vS is not finite by 5 ms) stops the run with the fibre's error and
   // exit status 1, after the rows of every step before it, t = 0 to 4 ms, as when the mechanics is
-  // solved in turn. If not, the deferred solve's row was lost, or the error was another.
+  // solved in turn. If not, the deferred solve's row was lost, or the error was another. (In double
+  // precision: the single-precision step diverges 1 ms earlier.)
   TEST(CoupledRun, AFibreFailureBesideTheMechanicsKeepsTheRowsBeforeIt)
   {
     std::array<std::string, 2> dir, out;
@@ -172,11 +173,13 @@ namespace
     for (unsigned int k = 0; k < 2; ++k)
       {
         dir[k] = scratch_dir("fibre-failure");
-        EXPECT_EQ(run_command(program() + " run " + source_file("scenarios/quick.prm") +
-                                " -q --no-plot" + mode[k] + " -p 'Fibres/Rest time step=0.5' -o " +
-                                dir[k],
-                              &out[k]),
-                  1)
+        EXPECT_EQ(
+          run_command(program() + " run " + source_file("scenarios/quick.prm") + " -q --no-plot" +
+                        mode[k] +
+                        " -p 'Fibres/Rest time step=0.5' -p 'Fibres/Cell precision=double' -o " +
+                        dir[k],
+                      &out[k]),
+          1)
           << out[k];
         EXPECT_NE(out[k].find("state vS is not finite"), std::string::npos) << out[k];
       }

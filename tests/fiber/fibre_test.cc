@@ -121,6 +121,24 @@ TEST(Fibre, RejectsCoarseResolution)
     }
 }
 
+// Wrong if single precision were accepted for a cell model without a single-precision kernel (the
+// test cell, as a CellML file), or refused without naming the entry to change.
+TEST(Fibre, RefusesSinglePrecisionWithoutItsKernel)
+{
+  auto spec                    = test_spec();
+  spec.numerics.cell_precision = "single";
+  try
+    {
+      test_fibre(spec);
+      FAIL() << "no error";
+    }
+  catch (const musculus::InputError &e)
+    {
+      EXPECT_NE(std::string(e.what()).find("Fibres/Cell precision = single"), std::string::npos)
+        << e.what();
+    }
+}
+
 // Wrong if the fast path (splitting) and the reference path (CVODE on the whole system) solved
 // different equations, or the splitting were inaccurate at the default step.
 TEST(Fibre, FastAgreesWithReferenceOnTestCell)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <iostream>
 
 using namespace musculus::fiber;
 using musculus::testing::approx;
@@ -116,6 +117,51 @@ TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
       EXPECT_GT(sa.latent_node_steps, 0.2 * sa.steps * a.n_nodes()) << type;
       EXPECT_LT(sa.cell_node_steps, 0.9 * sb.cell_node_steps) << type;
       EXPECT_EQ(sb.latent_node_steps, 0u) << type;
+    }
+}
+
+// Single precision (Fibres/Cell precision = single) follows double along a fibre: 16 mm, firings at
+// 0.5 and 20.5 ms, 40 ms, against the same fibre in double: the fibre's A_2 within 2e-5 of its
+// peak at every node and every ms, V within 0.01 mV at 40 ms, the conduction velocity of both
+// firings within 1e-5 relative, every node firing twice [measured: A_2 within 5.6e-8 (fast) and
+// 4.8e-8 (slow) of the peak, V within 6e-6 mV, CV equal to 5 digits].
+TEST(ShortenFibre, SinglePrecisionFollowsDouble)
+{
+  for (const std::string type : {"fast", "slow"})
+    {
+      FibreParameters single, full;
+      EXPECT_EQ(full.numerics.cell_precision, "auto");
+      single.numerics.cell_precision = "single";
+      full.numerics.cell_precision   = "double";
+      Fibre a = shorten_fibre(type, 16, 16, single), b = shorten_fibre(type, 16, 16, full);
+      for (Fibre *f : {&a, &b})
+        f->set_firing_times({0.5, 20.5});
+      const unsigned int a2 = a.model().state_index("A_2");
+      double max_diff = 0, peak = 0;
+      for (int k = 1; k <= 40; ++k)
+        {
+          a.advance(k);
+          b.advance(k);
+          for (unsigned int i = 0; i < a.n_nodes(); ++i)
+            {
+              max_diff = std::max(max_diff, std::abs(a.state(a2)[i] - b.state(a2)[i]));
+              peak     = std::max(peak, b.state(a2)[i]);
+            }
+        }
+      double max_dV = 0;
+      for (unsigned int i = 0; i < a.n_nodes(); ++i)
+        max_dV = std::max(max_dV, std::abs(a.membrane_potential(i) - b.membrane_potential(i)));
+      std::cout << type << ": max |dA_2| / peak " << max_diff / peak << ", max |dV| at 40 ms "
+                << max_dV << " mV, CV " << a.conduction_velocity(0).mean() << " / "
+                << b.conduction_velocity(0).mean() << ", " << a.conduction_velocity(1).mean()
+                << " / " << b.conduction_velocity(1).mean() << " m/s\n";
+      EXPECT_TRUE(every_node_fired(a, 2)) << type;
+      EXPECT_LT(max_diff, 2e-5 * peak) << type;
+      EXPECT_LT(max_dV, 0.01) << type;
+      for (unsigned int event = 0; event < 2; ++event)
+        EXPECT_TRUE(
+          approx(a.conduction_velocity(event).mean(), b.conduction_velocity(event).mean(), 0, 1e-5))
+          << type << " firing " << event;
     }
 }
 
