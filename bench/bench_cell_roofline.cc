@@ -399,12 +399,16 @@ namespace
    * The counters of a kernel: @p unit (rhs/s or node-steps/s), flop (per rhs or node-step),
    * GFlop/s, of_peak (GFlop/s over the FMA peak of the same width) and div_bound (the time the
    * divisions alone take at the divider's measured throughput, as a fraction of the time taken).
+   * A @p single kernel (floats) is set against the float FMA peak and has no div_bound. Its
+   * operations are those of the double kernel (the same source); xsimd's float exp, expm1 and log
+   * take fewer instructions than the double ones, so its flops are an upper bound and of_peak too.
    */
   void set_counters(benchmark::State &state,
                     const char *unit,
                     const double n_done,
                     const bench::OpCounts &counts,
-                    const bool simd)
+                    const bool simd,
+                    const bool single = false)
   {
     const double flops_each = flops(counts);
     state.counters[unit]    = benchmark::Counter(n_done, benchmark::Counter::kIsRate);
@@ -412,7 +416,10 @@ namespace
     state.counters["GFlop/s"] =
       benchmark::Counter(n_done * flops_each * 1e-9, benchmark::Counter::kIsRate);
     state.counters["of_peak"] =
-      benchmark::Counter(n_done * flops_each / peak(simd), benchmark::Counter::kIsRate);
+      benchmark::Counter(n_done * flops_each / (single ? single_peak() : peak(simd)),
+                         benchmark::Counter::kIsRate);
+    if (single)
+      return;
     // glibc's scalar exp and log are table-driven, without a division: only xsimd's have one.
     const double divisions = simd ? counts.divisions() : static_cast<double>(counts.div);
     state.counters["div_bound"] =
@@ -454,26 +461,6 @@ namespace
     set_counters(state, "rhs/s", static_cast<double>(state.iterations() * Batch::size), f, true);
   }
 
-  /**
-   * The counters of a single-precision kernel: as set_counters(), with of_peak against the float
-   * FMA peak. The operations are those of the double kernel (the same source); xsimd's float exp,
-   * expm1 and log take fewer instructions than the double ones, so the flops are an upper bound
-   * and of_peak too.
-   */
-  void set_single_counters(benchmark::State &state,
-                           const char *unit,
-                           const double n_done,
-                           const bench::OpCounts &counts)
-  {
-    const double flops_each = flops(counts);
-    state.counters[unit]    = benchmark::Counter(n_done, benchmark::Counter::kIsRate);
-    state.counters["flop"]  = flops_each;
-    state.counters["GFlop/s"] =
-      benchmark::Counter(n_done * flops_each * 1e-9, benchmark::Counter::kIsRate);
-    state.counters["of_peak"] =
-      benchmark::Counter(n_done * flops_each / single_peak(), benchmark::Counter::kIsRate);
-  }
-
   void BM_RhsSingle(benchmark::State &state, const std::string &name, const bool coefficients)
   {
     const auto model = make_cell_model(name);
@@ -492,10 +479,8 @@ namespace
         benchmark::DoNotOptimize(a.data());
         benchmark::ClobberMemory();
       }
-    set_single_counters(state,
-                        "rhs/s",
-                        static_cast<double>(state.iterations() * SingleBatch::size),
-                        f);
+    set_counters(
+      state, "rhs/s", static_cast<double>(state.iterations() * SingleBatch::size), f, true, true);
   }
 
   /**
@@ -517,11 +502,12 @@ namespace
     time_fast_steps(state, states, [&](const double t, double *y) {
       stepper.step(*model, t, default_fast_dt, n_nodes, stride, y, i_app.data());
     });
-    const double n_done = static_cast<double>(state.iterations() * n_nodes);
-    if (precision == CellPrecision::single_precision)
-      set_single_counters(state, "node-steps/s", n_done, f);
-    else
-      set_counters(state, "node-steps/s", n_done, f, true);
+    set_counters(state,
+                 "node-steps/s",
+                 static_cast<double>(state.iterations() * n_nodes),
+                 f,
+                 true,
+                 precision == CellPrecision::single_precision);
   }
 
   void print_counts()

@@ -526,75 +526,68 @@ namespace musculus::cell
 
   namespace
   {
-    /// fast_step() with a given workspace (so that repeated single-cell steps do not reallocate
-    /// it).
-    void fast_step(const CellModel &model,
-                   StepWorkspace<Batch> &ws,
-                   const double t,
-                   const double dt,
-                   const std::size_t n_nodes,
-                   const std::size_t stride,
-                   double *states,
-                   const double *i_app,
-                   const FastScheme scheme)
+    /**
+     * Lanes 0 .. @p n_lanes - 1 of @p values as a batch of @p B; the unused lanes of a remainder
+     * hold copies of the last valid value (valid states, so no spurious NaN or overflow).
+     */
+    template <typename B>
+    B load_lanes(const double *values, const std::size_t n_lanes)
     {
-      constexpr std::size_t width = Batch::size;
-      const unsigned int n        = ws.n_states;
-
-      for (std::size_t begin = 0; begin < n_nodes; begin += width)
-        {
-          const std::size_t n_lanes = std::min(width, n_nodes - begin);
-          Batch current(0.0);
-          if (n_lanes == width)
-            {
-              for (unsigned int s = 0; s < n; ++s)
-                ws.y0[s] = Batch::load_unaligned(states + s * stride + begin);
-              if (i_app != nullptr)
-                current = Batch::load_unaligned(i_app + begin);
-            }
-          else
-            {
-              // Remainder: fill the unused lanes with copies of the last node (valid states, so no
-              // spurious NaN or overflow), compute, and store only the valid lanes.
-              alignas(64) double lane[width];
-              for (unsigned int s = 0; s < n; ++s)
-                {
-                  for (std::size_t l = 0; l < width; ++l)
-                    lane[l] = states[s * stride + begin + std::min(l, n_lanes - 1)];
-                  ws.y0[s] = Batch::load_aligned(lane);
-                }
-              if (i_app != nullptr)
-                {
-                  for (std::size_t l = 0; l < width; ++l)
-                    lane[l] = i_app[begin + std::min(l, n_lanes - 1)];
-                  current = Batch::load_aligned(lane);
-                }
-            }
-
-          batch_step(model, t, dt, current, scheme, ws);
-
-          if (n_lanes == width)
-            for (unsigned int s = 0; s < n; ++s)
-              ws.y1[s].store_unaligned(states + s * stride + begin);
-          else
-            {
-              alignas(64) double lane[width];
-              for (unsigned int s = 0; s < n; ++s)
-                {
-                  ws.y1[s].store_aligned(lane);
-                  for (std::size_t l = 0; l < n_lanes; ++l)
-                    states[s * stride + begin + l] = lane[l];
-                }
-            }
-        }
+      using T                     = typename B::value_type;
+      constexpr std::size_t width = B::size;
+      if constexpr (std::is_same_v<T, double>)
+        if (n_lanes == width)
+          return B::load_unaligned(values);
+      alignas(64) T lane[width];
+      // A loop of fixed length for a whole batch, so that it is vectorized.
+      if (n_lanes == width)
+        for (std::size_t l = 0; l < width; ++l)
+          lane[l] = static_cast<T>(values[l]);
+      else
+        for (std::size_t l = 0; l < width; ++l)
+          lane[l] = static_cast<T>(values[std::min(l, n_lanes - 1)]);
+      return B::load_aligned(lane);
     }
 
     /**
-     * fast_step() in single precision: SingleBatch::size nodes per batch, the states read as
-     * floats, the step computed in floats, and its increments added to the double states.
+     * Writes lanes 0 .. @p n_lanes - 1 of @p x to @p values: the new states, or, where batch_step()
+     * leaves increments (leaves_increments), adds them to the double states.
      */
+    template <typename B>
+    void store_lanes(const B &x, double *values, const std::size_t n_lanes)
+    {
+      using T                     = typename B::value_type;
+      constexpr std::size_t width = B::size;
+      if constexpr (!leaves_increments<B>)
+        if (n_lanes == width)
+          {
+            x.store_unaligned(values);
+            return;
+          }
+      alignas(64) T lane[width];
+      x.store_aligned(lane);
+      const auto write = [&](const std::size_t l) {
+        if constexpr (leaves_increments<B>)
+          values[l] += static_cast<double>(lane[l]);
+        else
+          values[l] = lane[l];
+      };
+      if (n_lanes == width)
+        for (std::size_t l = 0; l < width; ++l)
+          write(l);
+      else
+        for (std::size_t l = 0; l < n_lanes; ++l)
+          write(l);
+    }
+
+    /**
+     * fast_step() with a given workspace (so that repeated single-cell steps do not reallocate it),
+     * B::size nodes per batch. In single precision the states are read as floats, the step is
+     * computed in floats, and its increments are added to the double states.
+     */
+    template <typename B>
     void fast_step(const CellModel &model,
-                   StepWorkspace<SingleBatch> &ws,
+                   StepWorkspace<B> &ws,
                    const double t,
                    const double dt,
                    const std::size_t n_nodes,
@@ -603,47 +596,18 @@ namespace musculus::cell
                    const double *i_app,
                    const FastScheme scheme)
     {
-      constexpr std::size_t width = SingleBatch::size;
-      const unsigned int n        = ws.n_states;
-      alignas(64) float lane[width];
-      for (std::size_t begin = 0; begin < n_nodes; begin += width)
+      const unsigned int n = ws.n_states;
+      for (std::size_t begin = 0; begin < n_nodes; begin += B::size)
         {
-          // A remainder fills its unused lanes with copies of the last node (valid states, so no
-          // spurious NaN or overflow) and stores only the valid lanes.
-          const std::size_t n_lanes = std::min(width, n_nodes - begin);
+          const std::size_t n_lanes = std::min<std::size_t>(B::size, n_nodes - begin);
           for (unsigned int s = 0; s < n; ++s)
-            {
-              const double *state = states + s * stride + begin;
-              if (n_lanes == width)
-                for (std::size_t l = 0; l < width; ++l)
-                  lane[l] = static_cast<float>(state[l]);
-              else
-                for (std::size_t l = 0; l < width; ++l)
-                  lane[l] = static_cast<float>(state[std::min(l, n_lanes - 1)]);
-              ws.y0[s] = SingleBatch::load_aligned(lane);
-            }
-          SingleBatch current(0.0f);
-          if (i_app != nullptr)
-            {
-              for (std::size_t l = 0; l < width; ++l)
-                lane[l] = static_cast<float>(i_app[begin + std::min(l, n_lanes - 1)]);
-              current = SingleBatch::load_aligned(lane);
-            }
+            ws.y0[s] = load_lanes<B>(states + s * stride + begin, n_lanes);
+          const B current = i_app != nullptr ? load_lanes<B>(i_app + begin, n_lanes) : B(0.0);
 
           batch_step(model, t, dt, current, scheme, ws);
 
           for (unsigned int s = 0; s < n; ++s)
-            {
-              ws.y1[s].store_aligned(lane);
-              double *state = states + s * stride + begin;
-              // A loop of fixed length for a whole batch, so that it is vectorized.
-              if (n_lanes == width)
-                for (std::size_t l = 0; l < width; ++l)
-                  state[l] += static_cast<double>(lane[l]);
-              else
-                for (std::size_t l = 0; l < n_lanes; ++l)
-                  state[l] += static_cast<double>(lane[l]);
-            }
+            store_lanes(ws.y1[s], states + s * stride + begin, n_lanes);
         }
     }
 

@@ -104,17 +104,33 @@ namespace musculus::cell
     shorten_2007_rhs<double>(prm, inverse, y, i_app + own_stimulus_current(t), dydt, nullptr);
   }
 
+  namespace
+  {
+    /// The batch kernel of either precision, with the own stimulus @p i_own added to i_app.
+    template <typename B>
+    void batch_rhs(const ShortenParameters &prm,
+                   const ShortenReciprocals &inverse,
+                   const double i_own,
+                   const B *y,
+                   const B &i_app,
+                   B *dydt,
+                   B *a)
+    {
+      if (i_own == 0.0)
+        shorten_2007_rhs<B>(prm, inverse, y, i_app, dydt, a);
+      else
+        shorten_2007_rhs<B>(
+          prm, inverse, y, i_app + B(static_cast<typename B::value_type>(i_own)), dydt, a);
+    }
+  } // namespace
+
   void ShortenModel::rhs_batch(const double t,
                                const Batch *y,
                                const Batch &i_app,
                                Batch *dydt,
                                Batch *a) const
   {
-    const double i_own = own_stimulus_current(t);
-    if (i_own == 0.0)
-      shorten_2007_rhs<Batch>(prm, inverse, y, i_app, dydt, a);
-    else
-      shorten_2007_rhs<Batch>(prm, inverse, y, i_app + Batch(i_own), dydt, a);
+    batch_rhs(prm, inverse, own_stimulus_current(t), y, i_app, dydt, a);
   }
 
   void ShortenModel::rhs_batch_single(const double t,
@@ -123,12 +139,7 @@ namespace musculus::cell
                                       SingleBatch *dydt,
                                       SingleBatch *a) const
   {
-    const double i_own = own_stimulus_current(t);
-    if (i_own == 0.0)
-      shorten_2007_rhs<SingleBatch>(prm, inverse, y, i_app, dydt, a);
-    else
-      shorten_2007_rhs<SingleBatch>(
-        prm, inverse, y, i_app + SingleBatch(static_cast<float>(i_own)), dydt, a);
+    batch_rhs(prm, inverse, own_stimulus_current(t), y, i_app, dydt, a);
   }
 
   std::vector<bool> ShortenModel::rush_larsen_states() const

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <utility>
 
 using namespace musculus::fiber;
 using musculus::testing::approx;
@@ -71,6 +72,28 @@ TEST(ShortenFibre, CellStepStableDuringPropagation)
       }
 }
 
+namespace
+{
+  /// Advances @p a and @p b to 1, 2, ..., @p duration ms; returns the largest |A_2 of a - A_2 of b|
+  /// over the nodes and these times, and the peak of b's A_2.
+  std::pair<double, double> follow_A_2(Fibre &a, Fibre &b, const int duration)
+  {
+    const unsigned int a2 = a.model().state_index("A_2");
+    double max_diff = 0, peak = 0;
+    for (int k = 1; k <= duration; ++k)
+      {
+        a.advance(k);
+        b.advance(k);
+        for (unsigned int i = 0; i < a.n_nodes(); ++i)
+          {
+            max_diff = std::max(max_diff, std::abs(a.state(a2)[i] - b.state(a2)[i]));
+            peak     = std::max(peak, b.state(a2)[i]);
+          }
+      }
+    return {max_diff, peak};
+  }
+} // namespace
+
 // Latent blocks (Rest time step > Time step: quiescent blocks of 32 nodes take cell steps of Rest
 // time step) follow the fibre that steps every node at every splitting step: a 16 mm fibre, two
 // firings 20 ms apart, 40 ms in the coupled driver's 1 ms increments, both types. Measured (fast /
@@ -92,18 +115,7 @@ TEST(ShortenFibre, LatentBlocksFollowTheFullStep)
       Fibre a = shorten_fibre(type, 16, 16, multirate), b = shorten_fibre(type, 16, 16, full);
       for (Fibre *f : {&a, &b})
         f->set_firing_times({0.5, 20.5});
-      const unsigned int a2 = a.model().state_index("A_2");
-      double max_diff = 0, peak = 0;
-      for (int k = 1; k <= 40; ++k)
-        {
-          a.advance(k);
-          b.advance(k);
-          for (unsigned int i = 0; i < a.n_nodes(); ++i)
-            {
-              max_diff = std::max(max_diff, std::abs(a.state(a2)[i] - b.state(a2)[i]));
-              peak     = std::max(peak, b.state(a2)[i]);
-            }
-        }
+      const auto [max_diff, peak] = follow_A_2(a, b, 40);
       EXPECT_TRUE(every_node_fired(a, 2)) << type;
       EXPECT_LT(max_diff, 2e-3 * peak) << type;
       for (unsigned int event = 0; event < 2; ++event)
@@ -136,19 +148,8 @@ TEST(ShortenFibre, SinglePrecisionFollowsDouble)
       Fibre a = shorten_fibre(type, 16, 16, single), b = shorten_fibre(type, 16, 16, full);
       for (Fibre *f : {&a, &b})
         f->set_firing_times({0.5, 20.5});
-      const unsigned int a2 = a.model().state_index("A_2");
-      double max_diff = 0, peak = 0;
-      for (int k = 1; k <= 40; ++k)
-        {
-          a.advance(k);
-          b.advance(k);
-          for (unsigned int i = 0; i < a.n_nodes(); ++i)
-            {
-              max_diff = std::max(max_diff, std::abs(a.state(a2)[i] - b.state(a2)[i]));
-              peak     = std::max(peak, b.state(a2)[i]);
-            }
-        }
-      double max_dV = 0;
+      const auto [max_diff, peak] = follow_A_2(a, b, 40);
+      double max_dV               = 0;
       for (unsigned int i = 0; i < a.n_nodes(); ++i)
         max_dV = std::max(max_dV, std::abs(a.membrane_potential(i) - b.membrane_potential(i)));
       std::cout << type << ": max |dA_2| / peak " << max_diff / peak << ", max |dV| at 40 ms "
